@@ -1,0 +1,73 @@
+# l1andi — L1-adaptive nonlinear dynamic inversion toolkit.
+cmake_minimum_required(VERSION 3.25)
+project(l1andi VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Design, tuning and verification of L1-ANDI flight controllers")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(L1ANDI_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(L1ANDI_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+# Bitwise-reproducible floating point: no FMA contraction, no -march=native.
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+
+# ---- Dependencies (all Debian 12 packages; see README "Dependencies") ---------------------
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Boost 1.74 REQUIRED)                     # odeint, math: header-only
+find_package(NLopt REQUIRED)                          # used by the tuner and trim (later issues)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)  # Ipopt 3.11 has no CMake package
+find_package(Threads REQUIRED)
+
+# nlohmann: type errors carry the JSON pointer of the offending value.
+add_compile_definitions(JSON_DIAGNOSTICS=1)
+
+configure_file(include/l1andi/core/version.hpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/l1andi/core/version.hpp @ONLY)
+
+# ---- Libraries ----------------------------------------------------------------------------
+# One static library per module; lower layers never link higher ones (see DESIGN.md).
+add_library(l1andi_core
+  src/core/error.cpp)
+target_include_directories(l1andi_core PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(l1andi_core PUBLIC Eigen3::Eigen)
+
+add_library(l1andi_lti
+  src/lti/state_space.cpp
+  src/lti/lyapunov.cpp
+  src/lti/l1_norm.cpp
+  src/lti/hinf_norm.cpp
+  src/lti/hankel.cpp)
+target_link_libraries(l1andi_lti PUBLIC l1andi_core)
+
+add_library(l1andi_analysis
+  src/analysis/l1_design.cpp)
+target_link_libraries(l1andi_analysis PUBLIC l1andi_lti)
+
+# The `design` layer: JSON ⇄ typed inputs with JSON-pointer errors. Only it (and cli) read JSON.
+add_library(l1andi_design
+  src/design/json_input.cpp
+  src/design/lti_files.cpp)
+target_link_libraries(l1andi_design PUBLIC l1andi_analysis nlohmann_json::nlohmann_json)
+
+add_executable(l1andi
+  src/cli/main.cpp)
+target_link_libraries(l1andi PRIVATE l1andi_design CLI11::CLI11)
+
+# ---- Tests and benchmarks -----------------------------------------------------------------
+if(L1ANDI_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(L1ANDI_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,82 @@
+#pragma once
+// Guaranteed-performance quantities of an L1 adaptive design from raw quantities
+// (paper eqs (16), (22), (35), (42)-(45); NOTES §4-5).
+//
+// Rate loop with m channels: reference dynamics A_m (Hurwitz), input matrix G (invertible),
+// filter C(s) = λ K_D/(s + λ K_D)·I (D(s) = 1/s, eq (15)), adaptation gain Γ, Lyapunov weight Q.
+// The worst control effectiveness λ_w = λmin gives the slowest filter and is used throughout
+// (NOTES §5; ‖H1‖ and ‖C/λ‖ = 1/λ are worst there for the structures of the paper).
+//
+//   H1(s)  = (sI − A_m)⁻¹ G (I − C(s))                           (44)
+//   (16)     ‖H1‖_L1 θ_b < 1
+//   Θ_paper = 4(1 + θ_b² + σ_b² + (λmax(P)/λmin(Q))(θ_b d_θ + σ_b d_σ))          (22)
+//   Θ_mimo  = m[(1 − λmin)² + 4θ_b² + 4σ_b²] + 4m(λmax(P)/λmin(Q))(θ_b d_θ + σ_b d_σ)  (NOTES §5)
+//   (35)     ‖x̂ − x‖∞ ≤ √(Θ/(λmin(P) Γ)),   A_mᵀ P + P A_m = −Q
+//   (43)     γ1 = ‖C‖/(1 − ‖H1‖θ_b) √(Θ/λmin(P)),
+//            γ2 = ‖C/λ‖ θ_b γ1 + ‖C Φ⁻¹/λ‖ √(Θ/λmin(P)),   Φ⁻¹(s) = G⁻¹(sI − A_m)
+//   (42)     ‖x_ref − x‖∞ ≤ γ1/√Γ,  ‖u_ref − u‖∞ ≤ γ2/√Γ  (γ2 bounds u_L1 only)
+//
+// Choices (documented in the README): the condition is judged on the certified upper bound of
+// ‖H1‖_L1 (conservative); γ1, γ2 use the best estimates of the norms, whose enclosures are
+// reported alongside and are narrower than 1e-9 relative by default.
+
+#include <optional>
+
+#include <Eigen/Core>
+
+#include "l1andi/lti/l1_norm.hpp"
+#include "l1andi/lti/lyapunov.hpp"
+#include "l1andi/lti/state_space.hpp"
+
+namespace l1andi::analysis {
+
+struct L1DesignInputs {
+  Eigen::MatrixXd A_m;      ///< m×m Hurwitz reference dynamics [1/s]
+  Eigen::MatrixXd G;        ///< m×m invertible input matrix
+  double K_D = 0.0;         ///< filter gain [1/s], > 0
+  double lambda_min = 1.0;  ///< lower bound of the control effectiveness, in (0, 1]
+  double Gamma = 0.0;       ///< adaptation gain, > 0
+  Eigen::MatrixXd Q;        ///< m×m symmetric positive definite Lyapunov weight
+  double theta_b = 0.0, sigma_b = 0.0;  ///< bounds of ‖θ‖∞, ‖σ‖∞ (Assumption 4), ≥ 0
+  double d_theta = 0.0, d_sigma = 0.0;  ///< bounds of ‖θ̇‖∞, ‖σ̇‖∞, ≥ 0
+};
+
+/// Value and certified enclosure of one L1 norm.
+struct NormEnclosure {
+  double value = 0.0, lower = 0.0, upper = 0.0;
+  static NormEnclosure of(const lti::L1NormResult& r) { return {r.value, r.lower, r.upper}; }
+};
+
+/// The γ's and bounds of (42)-(43) for one Θ; absent when (16) fails.
+struct PerformanceBounds {
+  std::optional<double> gamma1, gamma2, bound42_x, bound42_u;
+};
+
+struct L1DesignAnalysis {
+  Eigen::Index channels = 0;
+  double lambda_worst = 0.0;          ///< λ_w = λmin
+  double filter_bandwidth_rad_s = 0;  ///< λ_w K_D
+  NormEnclosure h1;                   ///< ‖H1‖_L1
+  double condition_value = 0.0;       ///< ‖H1‖_L1 θ_b (best estimate)
+  double condition_value_upper = 0.0; ///< certified upper bound of ‖H1‖_L1 θ_b
+  bool condition_met = false;         ///< condition_value_upper < 1
+  lti::LyapunovSolution lyapunov;     ///< P of A_mᵀP + PA_m = −Q with its checks
+  double lambda_min_Q = 0.0;
+  double Theta_paper = 0.0, Theta_mimo = 0.0;
+  double bound35 = 0.0, bound35_paper = 0.0;
+  NormEnclosure c, c_over_lambda, c_phi_inv_over_lambda;
+  PerformanceBounds mimo, paper;      ///< with Θ_mimo and with Θ_paper
+};
+
+/// Validates the inputs (throws l1andi::Error whose subject is the field name: "A_m", "G",
+/// "K_D", "lambda_min", "Gamma", "Q", "theta_b", …) and evaluates all quantities above.
+L1DesignAnalysis analyse_l1_design(const L1DesignInputs& in, double relative_tolerance = 1e-9);
+
+/// C(s) = a/(s + a) I_m as a state space (a = λ K_D).
+lti::StateSpace low_pass_filter(Eigen::Index m, double a);
+/// H1(s) = (sI − A_m)⁻¹ G (I − C(s)): the series of I − C(s) and Φ(s) = (sI − A_m)⁻¹G; n = 2m.
+lti::StateSpace h1_system(const Eigen::MatrixXd& A_m, const Eigen::MatrixXd& G, double a);
+/// C(s)Φ⁻¹(s) = a G⁻¹[I − (aI + A_m)/(s + a)] (biproper, feedthrough a G⁻¹; NOTES §4).
+lti::StateSpace c_phi_inv_system(const Eigen::MatrixXd& A_m, const Eigen::MatrixXd& G, double a);
+
+}  // namespace l1andi::analysis

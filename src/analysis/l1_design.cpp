@@ -1,0 +1,151 @@
+#include "l1andi/analysis/l1_design.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <Eigen/SVD>
+
+#include "l1andi/core/error.hpp"
+
+namespace l1andi::analysis {
+namespace {
+
+void require_scalar(double v, const char* name, bool strictly_positive, const char* expected) {
+  const bool ok = std::isfinite(v) && (strictly_positive ? v > 0.0 : v >= 0.0);
+  if (!ok) {
+    std::ostringstream os;
+    os << name << " must be " << expected << ", got " << v;
+    throw Error(name, os.str());
+  }
+}
+
+void validate(const L1DesignInputs& in) {
+  const Eigen::Index m = in.A_m.rows();
+  if (m == 0 || in.A_m.cols() != m) {
+    throw Error("A_m", "matrix A_m must be square and non-empty, got " +
+                           shape_string(in.A_m.rows(), in.A_m.cols()));
+  }
+  require_finite(in.A_m, "A_m");
+  require_shape(in.G, m, m, "G", "m x m with m the size of A_m");
+  require_finite(in.G, "G");
+  require_shape(in.Q, m, m, "Q", "m x m with m the size of A_m");
+  require_finite(in.Q, "Q");
+  require_scalar(in.K_D, "K_D", true, "a finite number > 0");
+  require_scalar(in.Gamma, "Gamma", true, "a finite number > 0");
+  if (!(std::isfinite(in.lambda_min) && in.lambda_min > 0.0 && in.lambda_min <= 1.0)) {
+    std::ostringstream os;
+    os << "lambda_min must be in (0, 1], got " << in.lambda_min;
+    throw Error("lambda_min", os.str());
+  }
+  require_scalar(in.theta_b, "theta_b", false, "a finite number >= 0");
+  require_scalar(in.sigma_b, "sigma_b", false, "a finite number >= 0");
+  require_scalar(in.d_theta, "d_theta", false, "a finite number >= 0");
+  require_scalar(in.d_sigma, "d_sigma", false, "a finite number >= 0");
+
+  const double abscissa = lti::spectral_abscissa(in.A_m);
+  if (!(abscissa < 0.0)) {
+    std::ostringstream os;
+    os << "matrix A_m must be Hurwitz: it has an eigenvalue with real part " << abscissa
+       << " >= 0 (the L1 norms would be infinite)";
+    throw Error("A_m", os.str());
+  }
+  // Singular G: reciprocal 2-norm condition number at rounding level.
+  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(in.G).singularValues();
+  const double rcond = sv(0) > 0 ? sv(m - 1) / sv(0) : 0.0;
+  if (!(rcond > 1e3 * std::numeric_limits<double>::epsilon())) {
+    std::ostringstream os;
+    os << "matrix G must be invertible: its reciprocal condition number is " << rcond;
+    throw Error("G", os.str());
+  }
+  if ((in.Q - in.Q.transpose()).norm() > 1e-12 * in.Q.norm()) {
+    throw Error("Q", "matrix Q must be symmetric");
+  }
+  Eigen::LLT<Eigen::MatrixXd> llt(in.Q);
+  if (llt.info() != Eigen::Success ||
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(in.Q, Eigen::EigenvaluesOnly)
+              .eigenvalues()
+              .minCoeff() <= 0.0) {
+    throw Error("Q", "matrix Q must be positive definite");
+  }
+}
+
+PerformanceBounds performance(const L1DesignAnalysis& r, double Theta, double theta_b,
+                              double Gamma) {
+  PerformanceBounds b;
+  if (!r.condition_met) return b;
+  const double root = std::sqrt(Theta / r.lyapunov.lambda_min);
+  b.gamma1 = r.c.value / (1.0 - r.condition_value) * root;
+  b.gamma2 = r.c_over_lambda.value * theta_b * *b.gamma1 + r.c_phi_inv_over_lambda.value * root;
+  b.bound42_x = *b.gamma1 / std::sqrt(Gamma);
+  b.bound42_u = *b.gamma2 / std::sqrt(Gamma);
+  return b;
+}
+
+}  // namespace
+
+lti::StateSpace low_pass_filter(Eigen::Index m, double a) {
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(m, m);
+  return lti::StateSpace(-a * I, I, a * I);
+}
+
+lti::StateSpace h1_system(const Eigen::MatrixXd& A_m, const Eigen::MatrixXd& G, double a) {
+  const Eigen::Index m = A_m.rows();
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(m, m);
+  const lti::StateSpace one_minus_c(-a * I, I, -a * I, I);  // I − C(s) = s/(s + a)·I
+  const lti::StateSpace phi(A_m, G, I);                     // Φ(s) = (sI − A_m)⁻¹ G
+  return lti::series(one_minus_c, phi);
+}
+
+lti::StateSpace c_phi_inv_system(const Eigen::MatrixXd& A_m, const Eigen::MatrixXd& G,
+                                 double a) {
+  const Eigen::Index m = A_m.rows();
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(m, m);
+  const Eigen::MatrixXd Ginv = G.fullPivLu().inverse();
+  return lti::StateSpace(-a * I, I, -a * Ginv * (a * I + A_m), a * Ginv);
+}
+
+L1DesignAnalysis analyse_l1_design(const L1DesignInputs& in, double relative_tolerance) {
+  validate(in);
+  L1DesignAnalysis r;
+  const Eigen::Index m = in.A_m.rows();
+  r.channels = m;
+  r.lambda_worst = in.lambda_min;
+  const double a = in.lambda_min * in.K_D;
+  r.filter_bandwidth_rad_s = a;
+  lti::L1NormOptions opt;
+  opt.relative_tolerance = relative_tolerance;
+
+  const lti::L1NormResult h1 = lti::l1_norm(h1_system(in.A_m, in.G, a), opt);
+  r.h1 = NormEnclosure::of(h1);
+  r.condition_value = h1.value * in.theta_b;
+  r.condition_value_upper = h1.upper * in.theta_b;
+  r.condition_met = r.condition_value_upper < 1.0;
+
+  r.lyapunov = lti::solve_lyapunov(in.A_m, in.Q);
+  r.lambda_min_Q =
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(in.Q, Eigen::EigenvaluesOnly).eigenvalues()(0);
+  const double pq = r.lyapunov.lambda_max / r.lambda_min_Q;
+  const double drift = in.theta_b * in.d_theta + in.sigma_b * in.d_sigma;
+  const double tb2 = in.theta_b * in.theta_b, sb2 = in.sigma_b * in.sigma_b;
+  const double dm = static_cast<double>(m);
+  r.Theta_paper = 4.0 * (1.0 + tb2 + sb2 + pq * drift);                         // (22)
+  r.Theta_mimo = dm * ((1.0 - in.lambda_min) * (1.0 - in.lambda_min) + 4.0 * tb2 + 4.0 * sb2) +
+                 4.0 * dm * pq * drift;                                         // NOTES §5
+  r.bound35 = std::sqrt(r.Theta_mimo / (r.lyapunov.lambda_min * in.Gamma));      // (35)
+  r.bound35_paper = std::sqrt(r.Theta_paper / (r.lyapunov.lambda_min * in.Gamma));
+
+  const lti::StateSpace filter = low_pass_filter(m, a);
+  r.c = NormEnclosure::of(lti::l1_norm(filter, opt));
+  r.c_over_lambda = NormEnclosure::of(lti::l1_norm(lti::scaled(filter, 1.0 / in.lambda_min), opt));
+  r.c_phi_inv_over_lambda = NormEnclosure::of(
+      lti::l1_norm(lti::scaled(c_phi_inv_system(in.A_m, in.G, a), 1.0 / in.lambda_min), opt));
+
+  r.mimo = performance(r, r.Theta_mimo, in.theta_b, in.Gamma);
+  r.paper = performance(r, r.Theta_paper, in.theta_b, in.Gamma);
+  return r;
+}
+
+}  // namespace l1andi::analysis

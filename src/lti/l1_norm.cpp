@@ -1,0 +1,478 @@
+#include "l1andi/lti/l1_norm.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include "l1andi/core/error.hpp"
+#include "l1andi/lti/lyapunov.hpp"
+
+namespace l1andi::lti {
+namespace {
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+// Smallest K such that the Taylor remainder θ^{K+1}/(K+2)! of the φ₁-type series is below ε/8
+// (θ = norm of the scaled argument, ≤ 1 here, so the series converges monotonically).
+int taylor_terms(double theta) {
+  double term = 1.0;
+  int k = 0;
+  while (k < 40) {
+    term *= theta / (k + 2);
+    if (term <= kEps / 8) break;
+    ++k;
+  }
+  return k + 1;
+}
+
+// Exact quantities for one step length Δ:
+//   Φ = e^{AΔ},  Ψ = ∫₀^Δ e^{Aτ}dτ,  CΨ = C Ψ,  W_i = ∫₀^Δ e^{Aᵀτ} c_iᵀ c_i e^{Aτ} dτ.
+struct Level {
+  double dt = 0.0;
+  Eigen::MatrixXd Phi, Psi, CPsi;
+  std::vector<Eigen::MatrixXd> W;
+  bool ready = false;
+};
+
+// Step lengths Δ_ℓ = Δ₀ 2^ℓ with ‖A‖Δ₀ = ½, computed on demand: Taylor series for ℓ ≤ 0, the
+// doubling formulas Φ(2Δ) = Φ², Ψ(2Δ) = Ψ + ΦΨ, W(2Δ) = W + ΦᵀWΦ for ℓ > 0.
+class Ladder {
+ public:
+  static constexpr int kMinLevel = -60;
+  static constexpr int kMaxLevel = 80;
+
+  Ladder(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C, double dt0)
+      : A_(A), C_(C), dt0_(dt0), levels_(kMaxLevel - kMinLevel + 1) {
+    for (Eigen::Index i = 0; i < C.rows(); ++i) {
+      M_.push_back(C.row(i).transpose() * C.row(i));
+    }
+  }
+
+  const Level& at(int l) {
+    Level& lv = levels_[static_cast<std::size_t>(l - kMinLevel)];
+    if (lv.ready) return lv;
+    if (l <= 0) {
+      taylor(lv, std::ldexp(dt0_, l), std::ldexp(0.5, l));
+    } else {
+      const Level& h = at(l - 1);
+      lv.dt = 2.0 * h.dt;
+      lv.Phi = h.Phi * h.Phi;
+      lv.Psi = h.Psi + h.Phi * h.Psi;
+      lv.W.resize(h.W.size());
+      for (std::size_t i = 0; i < h.W.size(); ++i) {
+        lv.W[i] = h.W[i] + h.Phi.transpose() * h.W[i] * h.Phi;
+      }
+    }
+    lv.CPsi = C_ * lv.Psi;
+    lv.ready = true;
+    return lv;
+  }
+
+ private:
+  // Horner forms:  Ψ = Δ[I + (Δ/2)A(I + (Δ/3)A(…))],
+  //                W = Δ[M + (Δ/2)L(M + (Δ/3)L(…))],  L(Y) = AᵀY + YA, M = cᵀc.
+  void taylor(Level& lv, double dt, double theta) {
+    const Eigen::Index n = A_.rows();
+    const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
+    lv.dt = dt;
+    const int K = taylor_terms(theta);
+    Eigen::MatrixXd R = I;
+    for (int k = K; k >= 1; --k) R = I + (dt / (k + 1)) * (A_ * R);
+    lv.Psi = dt * R;
+    lv.Phi = I + A_ * lv.Psi;
+    const int KW = taylor_terms(2.0 * theta);  // ‖L‖ ≤ 2‖A‖
+    lv.W.clear();
+    for (const Eigen::MatrixXd& M : M_) {
+      Eigen::MatrixXd Y = M;
+      for (int k = KW; k >= 1; --k) {
+        Y = M + (dt / (k + 1)) * (A_.transpose() * Y + Y * A_);
+      }
+      lv.W.push_back(dt * 0.5 * (Y + Y.transpose()));
+    }
+  }
+
+  const Eigen::MatrixXd& A_;
+  const Eigen::MatrixXd& C_;
+  double dt0_;
+  std::vector<Eigen::MatrixXd> M_;
+  std::vector<Level> levels_;
+};
+
+// Quadratic form xᵀWx with an allowance for its rounding: computed with |x|ᵀ|W||x| as scale, so
+// that structural zeros stay exactly zero.
+double quad_upper(const Eigen::MatrixXd& W, const Eigen::VectorXd& x) {
+  const double q = x.dot(W * x);
+  const double scale = x.cwiseAbs().dot(W.cwiseAbs() * x.cwiseAbs());
+  return std::max(0.0, q) + 4.0 * (x.size() + 2) * kEps * scale;
+}
+
+// The cubic Taylor polynomial p(s) = h + h1 s + h2 s²/2 + h3 s³/6 of h(a + s) on [0, Δ]
+// (h_k = k-th derivative at a): whether it has a root there, min |p| when it has none, and
+// ∫₀^Δ |p| exactly (piecewise antiderivative between its roots).
+struct CubicOnInterval {
+  double integral_abs = 0.0;  // ∫₀^Δ |p(s)| ds
+  double min_abs = 0.0;       // min over [0, Δ] of |p| (0 if p has a root there)
+  bool has_root = false;
+};
+
+CubicOnInterval analyse_cubic(double h0, double h1, double h2, double h3, double dt) {
+  const double c0 = h0, c1 = h1, c2 = 0.5 * h2, c3 = h3 / 6.0;
+  auto p = [&](double s) { return c0 + s * (c1 + s * (c2 + s * c3)); };
+  auto F = [&](double s) { return s * (c0 + s * (c1 / 2 + s * (c2 / 3 + s * c3 / 4))); };
+  // Break points: the ends and the critical points (roots of p' = c1 + 2c2 s + 3c3 s²) inside,
+  // so that p is monotone between consecutive break points.
+  double pts[4];
+  int np = 0;
+  pts[np++] = 0.0;
+  auto add_critical = [&](double s) {
+    if (s > 0.0 && s < dt) pts[np++] = s;
+  };
+  const double qa = 3.0 * c3, qb = 2.0 * c2, qc = c1;
+  if (qa != 0.0) {
+    const double disc = qb * qb - 4.0 * qa * qc;
+    if (disc >= 0.0) {
+      // Stable quadratic roots: q = −(b + sign(b)√disc)/2, roots q/a and c/q.
+      const double q = -0.5 * (qb + std::copysign(std::sqrt(disc), qb));
+      if (q != 0.0) {
+        add_critical(q / qa);
+        add_critical(qc / q);
+      }
+    }
+  } else if (qb != 0.0) {
+    add_critical(-qc / qb);
+  }
+  pts[np++] = dt;
+  if (np == 4 && pts[1] > pts[2]) std::swap(pts[1], pts[2]);  // order the critical points
+  CubicOnInterval out;
+  out.min_abs = std::numeric_limits<double>::infinity();
+  double seg_start = 0.0, acc = 0.0;
+  for (int k = 0; k + 1 < np; ++k) {
+    const double u = pts[k], v = pts[k + 1];
+    const double pu = p(u), pv = p(v);
+    out.min_abs = std::min({out.min_abs, std::abs(pu), std::abs(pv)});
+    if ((pu < 0.0 && pv > 0.0) || (pu > 0.0 && pv < 0.0)) {
+      // One root in a monotone segment: bisection to full precision (∫|p| is stationary in the
+      // root position, so its error is second order in the root's).
+      double lo = u, hi = v;
+      const bool neg_lo = pu < 0.0;
+      for (int it = 0; it < 200 && hi - lo > 4 * kEps * std::max(std::abs(lo), std::abs(hi));
+           ++it) {
+        const double mid = 0.5 * (lo + hi);
+        if ((p(mid) < 0.0) == neg_lo) {
+          lo = mid;
+        } else {
+          hi = mid;
+        }
+      }
+      const double root = 0.5 * (lo + hi);
+      acc += std::abs(F(root) - F(seg_start));
+      seg_start = root;
+      out.has_root = true;
+    }
+  }
+  acc += std::abs(F(dt) - F(seg_start));
+  out.integral_abs = acc;
+  if (out.has_root) out.min_abs = 0.0;
+  return out;
+}
+
+struct Interval {
+  double lower = 0.0, upper = 0.0;
+  long leaves = 0, uncertified = 0;
+  bool easy = false;  // certified with room to double the step (set at the root)
+  bool truncated = false;
+};
+
+// Everything a pass needs, computed once per call of l1_norm.
+struct Problem {
+  const Eigen::MatrixXd& A;
+  const Eigen::MatrixXd& C;
+  Eigen::MatrixXd CA, CA2, CA3;  // C A^k: the derivatives h^(k) = C A^k x
+  Eigen::MatrixXd A4;            // A⁴, for the Taylor remainder
+  Eigen::MatrixXd P;             // AᵀP + PA = −I (certified)
+  Eigen::VectorXd gamma;         // γ_i = ‖c_i‖_{P⁻¹} = √(c_i P⁻¹ c_iᵀ)
+  std::vector<Eigen::MatrixXd> Wbeta;  // weighted tail Gramians per output
+  double beta = 0.0;
+  Ladder ladder;
+
+  double p_norm(const Eigen::VectorXd& y) const { return std::sqrt(std::max(0.0, y.dot(P * y))); }
+};
+
+struct Budget {
+  double tol;
+  double local_fraction;  // of the interval's own size
+  double floor_per_s;     // absolute budget per second of interval length
+};
+
+constexpr int kMaxDepth = 48;
+constexpr long kMaxLeavesPerEntryStep = 1 << 14;
+
+// The local data of h_i at the start a of an interval: value, three derivatives, and
+// κ = γ_i ‖A⁴ x(a)‖_P ≥ sup_{s ≥ 0} |h''''(a + s)|  (P-norm non-expansive, see header).
+struct Jet {
+  double h0, h1, h2, h3, kappa;
+};
+
+Jet jet_at(const Problem& pb, Eigen::Index i, const Eigen::VectorXd& x) {
+  return {pb.C.row(i).dot(x), pb.CA.row(i).dot(x), pb.CA2.row(i).dot(x), pb.CA3.row(i).dot(x),
+          pb.gamma(i) * pb.p_norm(pb.A4 * x)};
+}
+
+// Bounds on ∫_I |h_i| over I = [a, a + Δ_ℓ] from the state x(a), the jet at a and the exact
+// integral of h over I:
+//   |h(a+s) − p(s)| ≤ κ s⁴/24, so  ∫|p| − κΔ⁵/120 ≤ ∫_I|h| ≤ ∫|p| + κΔ⁵/120,
+//   and if p has no root on I and min|p| > κΔ⁴/24, h has none either: ∫_I|h| = |∫_I h|.
+//   Always |∫_I h| ≤ ∫_I|h| ≤ √(Δ ∫_I h²) (Cauchy–Schwarz).
+Interval refine(Problem& pb, Eigen::Index i, const Eigen::VectorXd& xa, int level, const Jet& jet,
+                double integral, double budget, int depth) {
+  const Level& lv = pb.ladder.at(level);
+  const double dt = lv.dt;
+  const double abs_int = std::abs(integral);
+  const double dt4 = dt * dt * dt * dt;
+  const double sup_rem = jet.kappa * dt4 / 24.0;
+  const CubicOnInterval cubic = analyse_cubic(jet.h0, jet.h1, jet.h2, jet.h3, dt);
+  Interval r;
+  r.leaves = 1;
+  if (!cubic.has_root && cubic.min_abs > sup_rem) {
+    r.lower = r.upper = abs_int;
+    r.easy = cubic.min_abs > 16.0 * sup_rem;  // would still certify at twice the step
+    return r;
+  }
+  const double int_rem = jet.kappa * dt4 * dt / 120.0;
+  const double cs = std::sqrt(dt * quad_upper(lv.W[static_cast<std::size_t>(i)], xa));
+  r.upper = std::min(cubic.integral_abs + int_rem, cs);
+  r.lower = std::min(r.upper, std::max(abs_int, cubic.integral_abs - int_rem));
+  r.uncertified = 1;
+  if (r.upper - r.lower <= budget) {
+    r.easy = r.upper - r.lower <= budget / 32.0;  // Δ⁵ scaling: doubling costs 32×
+    return r;
+  }
+  if (depth >= kMaxDepth || level <= Ladder::kMinLevel) {
+    r.truncated = true;
+    return r;
+  }
+  // Bisect: the half step's exact quantities give the midpoint state and both integrals.
+  const Level& half = pb.ladder.at(level - 1);
+  const Eigen::VectorXd xm = half.Phi * xa;
+  const double int_left = half.CPsi.row(i).dot(xa);
+  const double int_right = half.CPsi.row(i).dot(xm);
+  const Interval left = refine(pb, i, xa, level - 1, jet, int_left, budget / 2, depth + 1);
+  if (left.truncated || left.leaves > kMaxLeavesPerEntryStep) {
+    r.truncated = true;  // give up on the split, keep this interval's own (valid) bounds
+    return r;
+  }
+  const Interval right =
+      refine(pb, i, xm, level - 1, jet_at(pb, i, xm), int_right, budget / 2, depth + 1);
+  Interval sum;
+  // Both the parent's and the children's bounds are valid: keep the better of each.
+  sum.lower = std::max(left.lower + right.lower, r.lower);
+  sum.upper = std::min(left.upper + right.upper, r.upper);
+  sum.leaves = left.leaves + right.leaves;
+  sum.uncertified = left.uncertified + right.uncertified;
+  sum.truncated = right.truncated;
+  return sum;
+}
+
+struct PassResult {
+  Eigen::MatrixXd lower, upper;  // entry bounds without D
+  double horizon = 0.0;
+  long steps = 0, leaves = 0, uncertified = 0;
+  bool truncated = false;
+  bool exhausted = false;  // max_steps reached
+};
+
+PassResult run_pass(Problem& pb, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Dabs,
+                    double prior_lower, const Budget& budget, double tail_fraction,
+                    long max_steps) {
+  const Eigen::Index n = B.rows(), p = pb.C.rows(), m = B.cols();
+  PassResult out;
+  out.lower = Eigen::MatrixXd::Zero(p, m);
+  out.upper = Eigen::MatrixXd::Zero(p, m);
+  Eigen::MatrixXd X = B, X1(n, m), H0 = pb.C * B, H1(p, m), H2(p, m), H3(p, m), Ints(p, m);
+  Eigen::MatrixXd A4X(n, m), tails(p, m);
+  Eigen::VectorXd kappa_x(m);
+  double t = 0.0;
+  int level = 0;
+  double running = prior_lower;
+  for (;;) {
+    if (out.steps >= max_steps) {
+      out.exhausted = true;
+      break;
+    }
+    const Level& lv = pb.ladder.at(level);
+    Ints.noalias() = lv.CPsi * X;
+    H1.noalias() = pb.CA * X;
+    H2.noalias() = pb.CA2 * X;
+    H3.noalias() = pb.CA3 * X;
+    A4X.noalias() = pb.A4 * X;
+    for (Eigen::Index j = 0; j < m; ++j) kappa_x(j) = pb.p_norm(A4X.col(j));
+    bool all_easy = true;
+    long most_leaves = 1;
+    for (Eigen::Index j = 0; j < m; ++j) {
+      const Eigen::VectorXd xj = X.col(j);
+      for (Eigen::Index i = 0; i < p; ++i) {
+        const Jet jet{H0(i, j), H1(i, j), H2(i, j), H3(i, j), pb.gamma(i) * kappa_x(j)};
+        // Local budget: a fraction of this step's own contribution, plus an absolute floor
+        // (per second) so that entries far below the norm are not resolved needlessly.
+        const double scale = std::max(std::abs(Ints(i, j)), lv.dt * std::abs(jet.h0));
+        const double b = budget.tol * (budget.local_fraction * scale + budget.floor_per_s * lv.dt);
+        const Interval r = refine(pb, i, xj, level, jet, Ints(i, j), b, 0);
+        out.lower(i, j) += r.lower;
+        out.upper(i, j) += r.upper;
+        out.leaves += r.leaves - 1;
+        out.uncertified += r.uncertified;
+        out.truncated = out.truncated || r.truncated;
+        all_easy = all_easy && r.easy && r.leaves == 1;
+        most_leaves = std::max(most_leaves, r.leaves);
+      }
+    }
+    ++out.steps;
+    t += lv.dt;
+    X1.noalias() = lv.Phi * X;
+    X.swap(X1);
+    H0.noalias() = pb.C * X;
+    running = std::max(running, ((out.lower + Dabs).rowwise().sum()).maxCoeff());
+
+    // Rigorous tail beyond t, per row (sum over the inputs).
+    double worst_tail = 0.0;
+    for (Eigen::Index i = 0; i < p; ++i) {
+      for (Eigen::Index j = 0; j < m; ++j) {
+        tails(i, j) = std::sqrt(quad_upper(pb.Wbeta[static_cast<std::size_t>(i)], X.col(j)) /
+                                (2.0 * pb.beta));
+      }
+      worst_tail = std::max(worst_tail, tails.row(i).sum());
+    }
+    if (worst_tail <= tail_fraction * budget.tol * running) {
+      out.upper += tails;
+      break;
+    }
+    // Step control: double when every entry was certified with room, halve when bisection was
+    // heavy (zero crossings closer than the step).
+    if (most_leaves > 8 && level > Ladder::kMinLevel + 8) {
+      --level;
+    } else if (all_easy && level < Ladder::kMaxLevel) {
+      ++level;
+    }
+  }
+  out.horizon = t;
+  return out;
+}
+
+}  // namespace
+
+L1NormResult l1_norm(const StateSpace& sys, const L1NormOptions& options) {
+  if (!(options.relative_tolerance > 0.0) || !(options.relative_tolerance < 1.0)) {
+    throw Error("tol", "relative tolerance must be in (0, 1), got " +
+                           std::to_string(options.relative_tolerance));
+  }
+  const Eigen::Index n = sys.states(), m = sys.inputs(), p = sys.outputs();
+  const Eigen::MatrixXd Dabs = sys.D().cwiseAbs();
+  L1NormResult res;
+  res.passes = 0;
+  auto finish = [&](const Eigen::MatrixXd& lo, const Eigen::MatrixXd& up) {
+    res.entry_lower = lo + Dabs;
+    res.entry_upper = up + Dabs;
+    res.row_lower = res.entry_lower.rowwise().sum();
+    res.row_upper = res.entry_upper.rowwise().sum();
+    res.row_norms = 0.5 * (res.row_lower + res.row_upper);
+    if (p == 0) {
+      res.lower = res.upper = res.value = 0.0;
+      return;
+    }
+    Eigen::Index imax = 0;
+    res.lower = res.row_lower.maxCoeff();
+    res.upper = res.row_upper.maxCoeff();
+    res.row_norms.maxCoeff(&imax);
+    res.value = std::clamp(res.row_norms(imax), res.lower, res.upper);
+  };
+
+  if (n > 0) {
+    const double abscissa = spectral_abscissa(sys.A());
+    if (!(abscissa < 0.0)) {
+      std::ostringstream os;
+      os << "L1 norm is infinite: A has an eigenvalue with real part >= 0 (max Re(lambda) = "
+         << abscissa << ")";
+      throw Error("A", os.str());
+    }
+  }
+  if (n == 0 || m == 0 || p == 0 || sys.B().isZero(0.0) || sys.C().isZero(0.0)) {
+    finish(Eigen::MatrixXd::Zero(p, m), Eigen::MatrixXd::Zero(p, m));
+    res.converged = true;
+    return res;
+  }
+
+  const Eigen::MatrixXd& A = sys.A();
+  const Eigen::MatrixXd& C = sys.C();
+  const double abscissa = spectral_abscissa(A);
+  LyapunovSolver solver(A);
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
+  Eigen::MatrixXd P = solver.solve(I);
+  // Certificate: AᵀP + PA = −I + E with ‖E‖₂ ≤ ‖E‖_F < ½ keeps V = xᵀPx non-increasing
+  // (V̇ = −xᵀ(I − E)x ≤ −½‖x‖²).
+  const double e = (A.transpose() * P + P * A + I).norm();
+  Eigen::LLT<Eigen::MatrixXd> llt(P);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> peig(P, Eigen::EigenvaluesOnly);
+  const double pmin = peig.eigenvalues().minCoeff(), pmax = peig.eigenvalues().maxCoeff();
+  if (!(e < 0.5) || llt.info() != Eigen::Success || !(pmin > 0.0)) {
+    std::ostringstream os;
+    os << "cannot certify the decay of e^{At}: the Lyapunov certificate A^T P + P A = -I failed"
+       << " (residual " << e << ", min eig(P) " << pmin
+       << "); A is too close to instability for a certified L1 norm";
+    throw Error("A", os.str());
+  }
+  res.decay_rate = (1.0 - e) / (2.0 * pmax);
+
+  const double anorm = A.cwiseAbs().rowwise().sum().maxCoeff();  // ‖A‖_∞ ≥ spectral radius
+  const Eigen::MatrixXd A2 = A * A;
+  Problem pb{A, C, C * A, C * A2, C * A2 * A, A2 * A2, P, Eigen::VectorXd(p), {},
+             0.5 * (-abscissa), Ladder(A, C, 0.5 / anorm)};
+  const Eigen::MatrixXd PinvCt = llt.solve(C.transpose());
+  for (Eigen::Index i = 0; i < p; ++i) {
+    pb.gamma(i) = std::sqrt(std::max(0.0, C.row(i).dot(PinvCt.col(i))));
+    pb.Wbeta.push_back(solver.solve(C.row(i).transpose() * C.row(i), pb.beta));
+  }
+
+  // A-priori lower bound of the value, for the absolute budget floor: every entry's L1 norm
+  // bounds |G_ij(jω)| at any ω (G = H − D), so sample ω at 0 and at the modes' frequencies.
+  Eigen::EigenSolver<Eigen::MatrixXd> eig(A, false);
+  std::vector<double> omegas{0.0};
+  for (Eigen::Index k = 0; k < n; ++k) {
+    omegas.push_back(std::abs(eig.eigenvalues()(k)));
+    omegas.push_back(std::abs(eig.eigenvalues()(k).imag()));
+  }
+  Eigen::MatrixXd gpeak = Eigen::MatrixXd::Zero(p, m);
+  const StateSpace strict(A, sys.B(), C);
+  for (double w : omegas) gpeak = gpeak.cwiseMax(strict.frequency_response(w).cwiseAbs());
+  const double prior = (gpeak + Dabs).rowwise().sum().maxCoeff();
+  // Horizon scale for the floor: the time the slowest mode needs to decay below the tolerance.
+  const double tol = options.relative_tolerance;
+  const double t_scale = (std::log(1.0 / tol) + 3.0) / (-abscissa);
+
+  double local_fraction = 0.25, floor_fraction = 0.1, tail_fraction = 0.2;
+  for (int pass = 1; pass <= std::max(1, options.max_passes); ++pass) {
+    const Budget budget{tol, local_fraction, floor_fraction * prior / t_scale};
+    PassResult pr = run_pass(pb, sys.B(), Dabs, prior, budget, tail_fraction, options.max_steps);
+    res.passes = pass;
+    res.steps += pr.steps + pr.leaves;
+    res.sign_change_intervals = pr.uncertified;
+    res.horizon_s = pr.horizon;
+    // Rounding allowance (see header): relative, on both ends.
+    const double rho = 16.0 * kEps * static_cast<double>(n + pr.steps) * std::sqrt(pmax / pmin);
+    finish((1.0 - rho) * pr.lower, (1.0 + rho) * pr.upper);
+    const double gap = res.upper - res.lower;
+    res.converged = !pr.exhausted && gap <= tol * res.lower;
+    if (res.converged || pr.exhausted) break;
+    const double shrink = std::clamp(0.5 * tol * res.lower / gap, 1e-4, 0.5);
+    local_fraction *= shrink;
+    floor_fraction *= shrink;
+    tail_fraction *= shrink;
+  }
+  return res;
+}
+
+}  // namespace l1andi::lti
