@@ -59,9 +59,20 @@ add_library(l1andi_design
   src/design/lti_files.cpp)
 target_link_libraries(l1andi_design PUBLIC l1andi_analysis nlohmann_json::nlohmann_json)
 
+# The `report` layer: JSON results and atomic output files. Only it writes documents.
+add_library(l1andi_report
+  src/report/json_results.cpp)
+target_link_libraries(l1andi_report PUBLIC l1andi_analysis nlohmann_json::nlohmann_json)
+
 add_executable(l1andi
   src/cli/main.cpp)
-target_link_libraries(l1andi PRIVATE l1andi_design CLI11::CLI11)
+# GCC 12 reports -Warray-bounds/-Wrestrict false positives inside inlined nlohmann_json and
+# libstdc++ string code (GCC bugs 105329, 106199); they are not in our code.
+set(L1ANDI_JSON_WARNING_FIXES -Wno-array-bounds -Wno-restrict -Wno-stringop-overflow)
+target_compile_options(l1andi_design PRIVATE ${L1ANDI_JSON_WARNING_FIXES})
+target_compile_options(l1andi_report PRIVATE ${L1ANDI_JSON_WARNING_FIXES})
+target_compile_options(l1andi PRIVATE ${L1ANDI_JSON_WARNING_FIXES})
+target_link_libraries(l1andi PRIVATE l1andi_design l1andi_report CLI11::CLI11)
 
 # ---- Tests and benchmarks -----------------------------------------------------------------
 if(L1ANDI_BUILD_TESTS)

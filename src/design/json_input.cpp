@@ -1,0 +1,152 @@
+#include "l1andi/design/json_input.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace l1andi::design {
+namespace {
+
+std::string escape_pointer_token(const std::string& key) {
+  std::string out;
+  for (char c : key) {
+    if (c == '~') {
+      out += "~0";
+    } else if (c == '/') {
+      out += "~1";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+std::string type_name(const nlohmann::json& v) { return v.type_name(); }
+
+}  // namespace
+
+InputError::InputError(std::string file, std::string pointer, std::string message)
+    : std::runtime_error(file + ": " + (pointer.empty() ? "" : pointer + ": ") + message),
+      file_(std::move(file)),
+      pointer_(std::move(pointer)),
+      message_(std::move(message)) {}
+
+nlohmann::json read_json_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open the file for reading");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw InputError(path, "", "cannot read the file");
+  const std::string text = buffer.str();
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // parse_error::byte is 1-based; turn it into a line and column for the user.
+    std::size_t line = 1, col = 1;
+    for (std::size_t k = 0; k + 1 < e.byte && k < text.size(); ++k) {
+      if (text[k] == '\n') {
+        ++line;
+        col = 1;
+      } else {
+        ++col;
+      }
+    }
+    std::ostringstream os;
+    os << "invalid JSON at line " << line << ", column " << col << " (expected valid JSON";
+    const std::string what = e.what();
+    const auto pos = what.find("syntax error");
+    if (pos != std::string::npos) os << "; " << what.substr(pos);
+    os << ")";
+    throw InputError(path, "", os.str());
+  }
+}
+
+ObjectReader::ObjectReader(const nlohmann::json& value, std::string file, std::string pointer)
+    : value_(value), file_(std::move(file)), pointer_(std::move(pointer)) {
+  if (!value_.is_object()) {
+    throw InputError(file_, pointer_.empty() ? "/" : pointer_,
+                     "expected a JSON object, got " + type_name(value_));
+  }
+}
+
+std::string ObjectReader::pointer(const std::string& key) const {
+  return pointer_ + "/" + escape_pointer_token(key);
+}
+
+const nlohmann::json& ObjectReader::member(const std::string& key) {
+  used_.insert(key);
+  const auto it = value_.find(key);
+  if (it == value_.end()) throw InputError(file_, pointer(key), "missing required key");
+  return *it;
+}
+
+double ObjectReader::number(const std::string& key) {
+  const nlohmann::json& v = member(key);
+  if (!v.is_number()) {
+    throw InputError(file_, pointer(key), "expected a number, got " + type_name(v));
+  }
+  const double d = v.get<double>();
+  if (!std::isfinite(d)) throw InputError(file_, pointer(key), "expected a finite number");
+  return d;
+}
+
+Eigen::MatrixXd ObjectReader::matrix(const std::string& key) {
+  const nlohmann::json& v = member(key);
+  const std::string ptr = pointer(key);
+  const char* expected = "expected a matrix as an array of rows (arrays of numbers)";
+  if (!v.is_array()) throw InputError(file_, ptr, std::string(expected) + ", got " + type_name(v));
+  if (v.empty()) return Eigen::MatrixXd(0, 0);
+  const std::size_t rows = v.size();
+  if (!v[0].is_array()) {
+    throw InputError(file_, ptr + "/0", std::string(expected) + ", got " + type_name(v[0]));
+  }
+  const std::size_t cols = v[0].size();
+  Eigen::MatrixXd M(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
+  for (std::size_t i = 0; i < rows; ++i) {
+    const std::string row_ptr = ptr + "/" + std::to_string(i);
+    if (!v[i].is_array()) {
+      throw InputError(file_, row_ptr, "expected a row (array of numbers), got " + type_name(v[i]));
+    }
+    if (v[i].size() != cols) {
+      throw InputError(file_, row_ptr,
+                       "row has " + std::to_string(v[i].size()) + " entries, expected " +
+                           std::to_string(cols) + " (all rows of a matrix have equal length)");
+    }
+    for (std::size_t j = 0; j < cols; ++j) {
+      const nlohmann::json& e = v[i][j];
+      const std::string e_ptr = row_ptr + "/" + std::to_string(j);
+      if (!e.is_number()) throw InputError(file_, e_ptr, "expected a number, got " + type_name(e));
+      const double d = e.get<double>();
+      if (!std::isfinite(d)) throw InputError(file_, e_ptr, "expected a finite number");
+      M(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = d;
+    }
+  }
+  return M;
+}
+
+std::optional<Eigen::MatrixXd> ObjectReader::optional_matrix(const std::string& key) {
+  used_.insert(key);  // known, even when absent
+  if (!value_.contains(key)) return std::nullopt;
+  return matrix(key);
+}
+
+std::optional<std::string> ObjectReader::optional_string(const std::string& key) {
+  used_.insert(key);
+  if (!value_.contains(key)) return std::nullopt;
+  const nlohmann::json& v = value_.at(key);
+  if (!v.is_string()) throw InputError(file_, pointer(key), "expected a string, got " + type_name(v));
+  return v.get<std::string>();
+}
+
+void ObjectReader::finish() const {
+  for (auto it = value_.begin(); it != value_.end(); ++it) {
+    if (used_.count(it.key()) == 0) {
+      std::string accepted;
+      for (const std::string& k : used_) accepted += (accepted.empty() ? "" : ", ") + k;
+      throw InputError(file_, pointer(it.key()),
+                       "unknown key (accepted keys here: " + accepted + ")");
+    }
+  }
+}
+
+}  // namespace l1andi::design

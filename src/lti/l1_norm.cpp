@@ -8,6 +8,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 
 #include "l1andi/core/error.hpp"
 #include "l1andi/lti/lyapunov.hpp"
@@ -194,6 +195,7 @@ struct Problem {
   const Eigen::MatrixXd& C;
   Eigen::MatrixXd CA, CA2, CA3;  // C A^k: the derivatives h^(k) = C A^k x
   Eigen::MatrixXd A4;            // A⁴, for the Taylor remainder
+  Eigen::MatrixXd CAinv;         // C A⁻¹, for the exact integral of the tail
   Eigen::MatrixXd P;             // AᵀP + PA = −I (certified)
   Eigen::VectorXd gamma;         // γ_i = ‖c_i‖_{P⁻¹} = √(c_i P⁻¹ c_iᵀ)
   std::vector<Eigen::MatrixXd> Wbeta;  // weighted tail Gramians per output
@@ -349,6 +351,8 @@ PassResult run_pass(Problem& pb, const Eigen::MatrixXd& B, const Eigen::MatrixXd
     }
     if (worst_tail <= tail_fraction * budget.tol * running) {
       out.upper += tails;
+      // ∫_T^∞ |h| ≥ |∫_T^∞ h| = |c (−A)⁻¹ x(T)|: exact, and tight for a tail without sign change.
+      out.lower += (pb.CAinv * X).cwiseAbs();
       break;
     }
     // Step control: double when every entry was certified with room, halve when bisection was
@@ -429,7 +433,8 @@ L1NormResult l1_norm(const StateSpace& sys, const L1NormOptions& options) {
 
   const double anorm = A.cwiseAbs().rowwise().sum().maxCoeff();  // ‖A‖_∞ ≥ spectral radius
   const Eigen::MatrixXd A2 = A * A;
-  Problem pb{A, C, C * A, C * A2, C * A2 * A, A2 * A2, P, Eigen::VectorXd(p), {},
+  const Eigen::MatrixXd CAinv = A.transpose().partialPivLu().solve(C.transpose()).transpose();
+  Problem pb{A, C, C * A, C * A2, C * A2 * A, A2 * A2, CAinv, P, Eigen::VectorXd(p), {},
              0.5 * (-abscissa), Ladder(A, C, 0.5 / anorm)};
   const Eigen::MatrixXd PinvCt = llt.solve(C.transpose());
   for (Eigen::Index i = 0; i < p; ++i) {

@@ -776,6 +776,19 @@ def quad_check(A, B, C, D, res):
     return val.reshape(p, m) + np.abs(Dn), err
 
 
+def h1_piecewise_quad(sysd, res):
+    """scipy.integrate.quad of |h_ij| with h from scipy expm, split at the roots; max rel. diff."""
+    An, Bn, Cn = (np.array(sysd[k]) for k in "ABC")
+    T = res["info"]["T"]
+    worst = 0.0
+    for (i, j), rl in res["info"]["root_lists"].items():
+        pts = [0.0] + [float(r) for r in rl if 0 < float(r) < T] + [T]
+        f = lambda t: abs((Cn @ sla.expm(An * t) @ Bn)[i, j])
+        tot = sum(sint.quad(f, a, b, epsabs=0, epsrel=1e-13, limit=200)[0] for a, b in zip(pts[:-1], pts[1:]))
+        worst = max(worst, abs(tot - float(res["entries"][i, j])) / float(res["entries"][i, j]))
+    return worst
+
+
 # --------------------------------------------------------------------------
 # system catalogue
 # --------------------------------------------------------------------------
@@ -941,6 +954,44 @@ def closed_form(sysd, Amp, Bmp, Cmp):
     return None
 
 
+def hinf_closed_form(sysd):
+    ex = sysd["_extra"].get("closed")
+    if ex is None:
+        return None
+    if ex[0] == "first":
+        return 1 / mpf(ex[1])
+    if ex[0] == "second":
+        z = mpf(ex[1])
+        return 1 / (2 * z * mp.sqrt(1 - z ** 2)) if z < 1 / mp.sqrt(2) else mpf(1)
+    return None
+
+
+def close_root_selftest():
+    """h(t) = e^{-0.1 t} (cos t - cos(delta)), delta = 1e-4: roots 2 pi k +- delta, i.e. pairs of roots
+    2e-4 apart, far below the sampling step (~0.05).  The pairs can only be found through the
+    sign changes of h'.  Exact value from the analytic roots."""
+    delta = mpf("1e-4")
+    cd = mp.cos(delta)
+    dec = mpf(-0.1)          # the binary64 -0.1, used consistently below
+    lam = mpc(dec, 1)
+    es = ExpSum([(lam, mpc(1), False), (dec, -cd, True)])
+    val, st = es.integrate_abs()
+    F = lambda t: mp.re(mp.exp(lam * t) / lam) - cd * mp.exp(dec * t) / dec
+    dd = mp.acos(cd)
+    roots = [dd]
+    k = 1
+    while True:
+        t1, t2 = 2 * mp.pi * k - dd, 2 * mp.pi * k + dd
+        if t1 > 1500:
+            break
+        roots += [t1, t2]
+        k += 1
+    pts = [mpf(0)] + roots
+    exact = sum(abs(F(b) - F(a)) for a, b in zip(pts[:-1], pts[1:])) + abs(F(pts[-1]))
+    lobes = sum(abs(F(roots[2 * i]) - F(roots[2 * i - 1])) for i in range(1, (len(roots) + 1) // 2))
+    return val, exact, lobes, st
+
+
 def rel(a, b):
     a, b = mpf(a), mpf(b)
     d = abs(a - b)
@@ -962,7 +1013,9 @@ def dump_json(obj, indent=0):
         if all(not isinstance(x, (list, dict)) for x in obj):
             return "[" + ", ".join(dump_json(x) for x in obj) + "]"
         if all(isinstance(x, list) and all(not isinstance(y, (list, dict)) for y in x) for x in obj):
-            return "[" + (",\n" + sp + "   ").join(dump_json(x) for x in obj) + "]"
+            if len(obj) <= 1:
+                return "[" + ", ".join(dump_json(x) for x in obj) + "]"
+            return "[\n" + ",\n".join(sp + "  " + dump_json(x) for x in obj) + "\n" + sp + "]"
         return "[\n" + ",\n".join(sp + "  " + dump_json(x, indent + 1) for x in obj) + "\n" + sp + "]"
     if isinstance(obj, float):
         if math.isinf(obj) or math.isnan(obj):
@@ -1023,6 +1076,11 @@ def main():
             qdiff = float(np.max(np.abs(qv - ent)) / max(float(res["l1"]), 1e-300))
         else:
             qdiff = float("nan")
+        # H1-shaped: explicit per-entry scipy.integrate.quad on the piecewise split at the roots
+        quad_h1 = None
+        if sysd["_extra"].get("closed", (None,))[0] == "h1":
+            quad_h1 = h1_piecewise_quad(sysd, res)
+            all_ok &= quad_h1 < 1e-12
         # closed forms
         cf = closed_form(sysd, A, B, C)
         cf_rows = []
@@ -1035,6 +1093,12 @@ def main():
                 ok = r_nom < 1e-14 and r_sto < 1e-25
                 all_ok &= ok
                 cf_rows.append((label, val, nominal, r_nom, r_sto, ok))
+        hcf = hinf_closed_form(sysd)
+        if hcf is not None:
+            r_h = rel(hinf, hcf)
+            ok_hcf = r_h < 1e-14
+            all_ok &= ok_hcf
+            cf_rows.append(("hinf", hinf, hcf, r_h, r_h, ok_hcf))
         ok_q = (qv is None) or qdiff < 1e-9
         ok_h = (hinf_dbl is None) or abs(float(hinf) - float(hinf_dbl)) <= 1e-9 * float(hinf)
         ok_g = hsv_diff < 1e-11
@@ -1059,7 +1123,7 @@ def main():
         out_systems.append(rec)
         table.append((sysd["name"], A.rows, C.rows, B.cols, res["l1"], hinf, nroots,
                       res["info"].get("T", 0.0), time.time() - t0))
-        checks.append(dict(name=sysd["name"], cf=cf_rows, qdiff=qdiff, hsv_diff=hsv_diff,
+        checks.append(dict(name=sysd["name"], cf=cf_rows, qdiff=qdiff, hsv_diff=hsv_diff, quad_h1=quad_h1,
                            hinf_diff=(None if hinf_dbl is None else abs(float(hinf) - float(hinf_dbl)) / float(hinf)),
                            valid=valid, cond=res["info"].get("cond_V"),
                            mp_samples=sum(s["mp_samples"] for s in stats),
@@ -1068,6 +1132,12 @@ def main():
                            max_tail=max([s["tail_rel"] for s in stats] + [0.0]),
                            lyap_res=lyap_res, t_l1=t_l1))
         print("  %-24s l1=%s  (%.1fs)" % (sysd["name"], mp_str(res["l1"], 20), time.time() - t0), flush=True)
+
+    # synthetic close-root-pair test (not part of the JSON)
+    v_cr, e_cr, lobes_cr, st_cr = close_root_selftest()
+    r_cr = rel(v_cr, e_cr)
+    ok_cr = r_cr < 1e-25 and st_cr["ext_pairs"] > 0
+    all_ok &= ok_cr
 
     doc = {"generator": "tests/reference/generate_l1_reference.py", "method": METHOD, "systems": out_systems}
     os.makedirs(os.path.dirname(OUT_L1), exist_ok=True)
@@ -1089,9 +1159,18 @@ def main():
     print("Self-checks")
     for c in checks:
         for label, val, nominal, r_nom, r_sto, ok in c["cf"]:
-            print("  closed form %-22s %-10s value %s  nominal %s  rel.diff nominal %.1e  stored-doubles %.1e  %s" %
+            print("  closed form %-22s %-10s value %s  closed %s  rel.diff nominal %.1e  stored-doubles %.1e  %s" %
                   (c["name"], label, mp_str(val, 20), mp_str(nominal, 20), float(r_nom), float(r_sto),
                    "OK" if ok else "FAIL"))
+    for c in checks:
+        if c["quad_h1"] is not None:
+            print("  %s: per-entry scipy.integrate.quad of |C expm(At) B|_ij split at the roots: max rel.diff %.1e  %s"
+                  % (c["name"], c["quad_h1"], "OK" if c["quad_h1"] < 1e-12 else "FAIL"))
+    print()
+    print("  close-root-pair test  e^{-t/10}(cos t - cos 1e-4): value %s exact %s rel.diff %.1e; "
+          "%d root pairs 2e-4 apart found via h' (their lobes contribute %.2e relative)  %s" %
+          (mp_str(v_cr, 25), mp_str(e_cr, 25), float(r_cr), st_cr["ext_pairs"], float(lobes_cr / e_cr),
+           "OK" if ok_cr else "FAIL"))
     print()
     print("  %-24s %9s %9s %9s %9s %9s %8s %6s %6s %6s %9s" %
           ("system", "pf-valid", "expm-val", "cond(V)", "quad_vec", "hinf-dbl", "hsv-dbl", "mpsmp",

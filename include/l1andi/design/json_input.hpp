@@ -1,0 +1,61 @@
+#pragma once
+// Strict reading of JSON input files into typed values. Every error names the file, the JSON
+// pointer of the offending value (RFC 6901) and what was expected; unknown keys are errors.
+
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+namespace l1andi::design {
+
+/// Bad user input. what() = "FILE: POINTER: MESSAGE" (POINTER omitted for whole-file errors).
+class InputError : public std::runtime_error {
+ public:
+  InputError(std::string file, std::string pointer, std::string message);
+  const std::string& file() const noexcept { return file_; }
+  const std::string& pointer() const noexcept { return pointer_; }
+  const std::string& message() const noexcept { return message_; }
+
+ private:
+  std::string file_, pointer_, message_;
+};
+
+/// Reads and parses a JSON file; unreadable files and syntax errors (with line and column)
+/// become InputError.
+nlohmann::json read_json_file(const std::string& path);
+
+/// Reads the members of one JSON object, remembering which keys were used so that finish()
+/// can reject unknown (for example misspelt) keys.
+class ObjectReader {
+ public:
+  /// Throws InputError unless `value` is a JSON object.
+  ObjectReader(const nlohmann::json& value, std::string file, std::string pointer);
+
+  /// A required finite number.
+  double number(const std::string& key);
+  /// A matrix written as an array of rows, each an array of finite numbers, all rows of equal
+  /// length. `[]` is the empty 0×0 matrix.
+  Eigen::MatrixXd matrix(const std::string& key);
+  std::optional<Eigen::MatrixXd> optional_matrix(const std::string& key);
+  std::optional<std::string> optional_string(const std::string& key);
+  bool has(const std::string& key) const { return value_.contains(key); }
+
+  /// Throws InputError for the first key that was not read, listing the accepted keys.
+  void finish() const;
+
+  /// The JSON pointer of a member.
+  std::string pointer(const std::string& key) const;
+  const std::string& file() const { return file_; }
+
+ private:
+  const nlohmann::json& member(const std::string& key);
+  const nlohmann::json& value_;
+  std::string file_, pointer_;
+  std::set<std::string> used_;  // keys asked for (present or not): the accepted keys
+};
+
+}  // namespace l1andi::design

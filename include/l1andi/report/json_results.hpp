@@ -1,0 +1,29 @@
+#pragma once
+// JSON forms of result types, and atomic output files. Keys carry units where they have one.
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "l1andi/analysis/l1_design.hpp"
+#include "l1andi/lti/hinf_norm.hpp"
+#include "l1andi/lti/l1_norm.hpp"
+
+namespace l1andi::report {
+
+nlohmann::json to_json(const Eigen::MatrixXd& M);  ///< array of rows
+nlohmann::json to_json(const Eigen::VectorXd& v);  ///< array
+
+/// The `l1andi l1norm` object: l1_norm, lower, upper, row_norms, … (see README).
+nlohmann::json l1_norm_json(const lti::StateSpace& sys, const lti::L1NormResult& l1,
+                            const lti::HinfResult& hinf, const Eigen::VectorXd& hankel,
+                            double relative_tolerance);
+
+/// The `l1andi bounds` object (see README).
+nlohmann::json l1_design_json(const analysis::L1DesignAnalysis& a, double relative_tolerance);
+
+/// Writes `text` to `path` through a temporary file in the same folder, renamed when complete,
+/// so that a reader never sees a half-written file. Throws std::runtime_error on failure.
+void write_file_atomically(const std::string& path, const std::string& text);
+
+}  // namespace l1andi::report

@@ -1,0 +1,136 @@
+#include "l1andi/report/json_results.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+
+#include <unistd.h>
+
+namespace l1andi::report {
+
+nlohmann::json to_json(const Eigen::MatrixXd& M) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < M.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index j = 0; j < M.cols(); ++j) row.push_back(M(i, j));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+nlohmann::json to_json(const Eigen::VectorXd& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v(i));
+  return a;
+}
+
+namespace {
+
+nlohmann::json enclosure(const analysis::NormEnclosure& e) {
+  return {{"value", e.value}, {"lower", e.lower}, {"upper", e.upper}};
+}
+
+nlohmann::json optional_number(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+nlohmann::json l1_norm_json(const lti::StateSpace& sys, const lti::L1NormResult& l1,
+                            const lti::HinfResult& hinf, const Eigen::VectorXd& hankel,
+                            double relative_tolerance) {
+  nlohmann::json j;
+  j["l1_norm"] = l1.value;
+  j["lower"] = l1.lower;
+  j["upper"] = l1.upper;
+  j["relative_tolerance"] = relative_tolerance;
+  j["converged"] = l1.converged;
+  j["row_norms"] = to_json(l1.row_norms);
+  j["row_lower"] = to_json(l1.row_lower);
+  j["row_upper"] = to_json(l1.row_upper);
+  j["entry_lower"] = to_json(l1.entry_lower);
+  j["entry_upper"] = to_json(l1.entry_upper);
+  j["hinf_norm"] = hinf.value;
+  j["hinf_peak_frequency_rad_s"] =
+      std::isfinite(hinf.peak_frequency_rad_s) ? nlohmann::json(hinf.peak_frequency_rad_s)
+                                               : nlohmann::json("infinity");
+  j["frequency_lower_bound_of_l1_norm"] = hinf.row_sum_peak;
+  j["hankel_singular_values"] = to_json(hankel);
+  j["states"] = sys.states();
+  j["inputs"] = sys.inputs();
+  j["outputs"] = sys.outputs();
+  j["steps"] = l1.steps;
+  j["sign_change_intervals"] = l1.sign_change_intervals;
+  j["passes"] = l1.passes;
+  j["horizon_s"] = l1.horizon_s;
+  j["certified_decay_rate_1_s"] = l1.decay_rate;
+  return j;
+}
+
+nlohmann::json l1_design_json(const analysis::L1DesignAnalysis& a, double relative_tolerance) {
+  nlohmann::json j;
+  j["channels"] = a.channels;
+  j["lambda_worst"] = a.lambda_worst;
+  j["filter_bandwidth_rad_s"] = a.filter_bandwidth_rad_s;
+  j["h1_l1_norm"] = a.h1.value;
+  j["h1_l1_norm_enclosure"] = enclosure(a.h1);
+  j["condition_value"] = a.condition_value;
+  j["condition_value_upper"] = a.condition_value_upper;
+  j["condition_met"] = a.condition_met;
+  j["P"] = to_json(a.lyapunov.P);
+  j["lyapunov_relative_residual"] = a.lyapunov.relative_residual;
+  j["P_positive_definite"] = a.lyapunov.positive_definite;
+  j["lambda_min_P"] = a.lyapunov.lambda_min;
+  j["lambda_max_P"] = a.lyapunov.lambda_max;
+  j["lambda_min_Q"] = a.lambda_min_Q;
+  j["Theta_paper"] = a.Theta_paper;
+  j["Theta_mimo"] = a.Theta_mimo;
+  j["bound35"] = a.bound35;
+  j["bound35_paper"] = a.bound35_paper;
+  j["c_l1_norm"] = a.c.value;
+  j["c_over_lambda_l1_norm"] = a.c_over_lambda.value;
+  j["c_phi_inv_over_lambda_l1_norm"] = a.c_phi_inv_over_lambda.value;
+  j["c_l1_norm_enclosure"] = enclosure(a.c);
+  j["c_over_lambda_l1_norm_enclosure"] = enclosure(a.c_over_lambda);
+  j["c_phi_inv_over_lambda_l1_norm_enclosure"] = enclosure(a.c_phi_inv_over_lambda);
+  j["gamma1"] = optional_number(a.mimo.gamma1);
+  j["gamma2"] = optional_number(a.mimo.gamma2);
+  j["bound42_x"] = optional_number(a.mimo.bound42_x);
+  j["bound42_u"] = optional_number(a.mimo.bound42_u);
+  j["gamma1_paper"] = optional_number(a.paper.gamma1);
+  j["gamma2_paper"] = optional_number(a.paper.gamma2);
+  j["bound42_x_paper"] = optional_number(a.paper.bound42_x);
+  j["bound42_u_paper"] = optional_number(a.paper.bound42_u);
+  j["relative_tolerance"] = relative_tolerance;
+  return j;
+}
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const fs::path tmp = dir / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()));
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error(path + ": cannot create the temporary file " + tmp.string());
+    out << text;
+    out.flush();
+    if (!out) {
+      out.close();
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw std::runtime_error(path + ": write failed");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw std::runtime_error(path + ": cannot rename the temporary file into place");
+  }
+}
+
+}  // namespace l1andi::report
