@@ -196,6 +196,7 @@ struct Problem {
   Eigen::MatrixXd CA, CA2, CA3;  // C A^k: the derivatives h^(k) = C A^k x
   Eigen::MatrixXd A4;            // A⁴, for the Taylor remainder
   Eigen::MatrixXd CAinv;         // C A⁻¹, for the exact integral of the tail
+  Eigen::MatrixXd sensitivity;   // (i, l): √(W_β,i(l,l)/(2β)) ≥ ∫|c_i e^{At} e_l| dt
   Eigen::MatrixXd P;             // AᵀP + PA = −I (certified)
   Eigen::VectorXd gamma;         // γ_i = ‖c_i‖_{P⁻¹} = √(c_i P⁻¹ c_iᵀ)
   std::vector<Eigen::MatrixXd> Wbeta;  // weighted tail Gramians per output
@@ -249,7 +250,7 @@ Interval refine(Problem& pb, Eigen::Index i, const Eigen::VectorXd& xa, int leve
   const double cs = std::sqrt(dt * quad_upper(lv.W[static_cast<std::size_t>(i)], xa));
   r.upper = std::min(cubic.integral_abs + int_rem, cs);
   r.lower = std::min(r.upper, std::max(abs_int, cubic.integral_abs - int_rem));
-  r.uncertified = 1;
+  r.uncertified = r.upper > r.lower ? 1 : 0;  // equal: h ≡ 0 here (structural zero)
   if (r.upper - r.lower <= budget) {
     r.easy = r.upper - r.lower <= budget / 32.0;  // Δ⁵ scaling: doubling costs 32×
     return r;
@@ -282,6 +283,7 @@ Interval refine(Problem& pb, Eigen::Index i, const Eigen::VectorXd& xa, int leve
 
 struct PassResult {
   Eigen::MatrixXd lower, upper;  // entry bounds without D
+  Eigen::MatrixXd rounding;  // Σ_k s_iᵀ |Φ_k| |x_j(t_k)|: first-order rounding sensitivity (i, j)
   double horizon = 0.0;
   long steps = 0, leaves = 0, uncertified = 0;
   bool truncated = false;
@@ -295,6 +297,7 @@ PassResult run_pass(Problem& pb, const Eigen::MatrixXd& B, const Eigen::MatrixXd
   PassResult out;
   out.lower = Eigen::MatrixXd::Zero(p, m);
   out.upper = Eigen::MatrixXd::Zero(p, m);
+  out.rounding = Eigen::MatrixXd::Zero(p, m);
   Eigen::MatrixXd X = B, X1(n, m), H0 = pb.C * B, H1(p, m), H2(p, m), H3(p, m), Ints(p, m);
   Eigen::MatrixXd A4X(n, m), tails(p, m);
   Eigen::VectorXd kappa_x(m);
@@ -335,6 +338,8 @@ PassResult run_pass(Problem& pb, const Eigen::MatrixXd& B, const Eigen::MatrixXd
     }
     ++out.steps;
     t += lv.dt;
+    X1.noalias() = lv.Phi.cwiseAbs() * X.cwiseAbs();
+    out.rounding.noalias() += pb.sensitivity * X1;
     X1.noalias() = lv.Phi * X;
     X.swap(X1);
     H0.noalias() = pb.C * X;
@@ -434,12 +439,20 @@ L1NormResult l1_norm(const StateSpace& sys, const L1NormOptions& options) {
   const double anorm = A.cwiseAbs().rowwise().sum().maxCoeff();  // ‖A‖_∞ ≥ spectral radius
   const Eigen::MatrixXd A2 = A * A;
   const Eigen::MatrixXd CAinv = A.transpose().partialPivLu().solve(C.transpose()).transpose();
-  Problem pb{A, C, C * A, C * A2, C * A2 * A, A2 * A2, CAinv, P, Eigen::VectorXd(p), {},
+  Problem pb{A, C, C * A, C * A2, C * A2 * A, A2 * A2, CAinv, Eigen::MatrixXd(p, n), P,
+             Eigen::VectorXd(p), {},
              0.5 * (-abscissa), Ladder(A, C, 0.5 / anorm)};
   const Eigen::MatrixXd PinvCt = llt.solve(C.transpose());
   for (Eigen::Index i = 0; i < p; ++i) {
     pb.gamma(i) = std::sqrt(std::max(0.0, C.row(i).dot(PinvCt.col(i))));
     pb.Wbeta.push_back(solver.solve(C.row(i).transpose() * C.row(i), pb.beta));
+  }
+
+  for (Eigen::Index i = 0; i < p; ++i) {
+    pb.sensitivity.row(i) =
+        (pb.Wbeta[static_cast<std::size_t>(i)].diagonal().cwiseMax(0.0) / (2.0 * pb.beta))
+            .cwiseSqrt()
+            .transpose();
   }
 
   // A-priori lower bound of the value, for the absolute budget floor: every entry's L1 norm
@@ -466,9 +479,13 @@ L1NormResult l1_norm(const StateSpace& sys, const L1NormOptions& options) {
     res.steps += pr.steps + pr.leaves;
     res.sign_change_intervals = pr.uncertified;
     res.horizon_s = pr.horizon;
-    // Rounding allowance (see header): relative, on both ends.
-    const double rho = 16.0 * kEps * static_cast<double>(n + pr.steps) * std::sqrt(pmax / pmin);
-    finish((1.0 - rho) * pr.lower, (1.0 + rho) * pr.upper);
+    // Rounding allowance (see header). Step k perturbs x_j componentwise by at most
+    // u |Φ||x_j| with u = (n + 16)ε (product rounding plus the error of Φ itself); a perturbation
+    // of component l changes the remaining ∫|h_i| by at most ∫|c_i e^{At} e_l| ≤ s_il, the tail
+    // bound from state e_l. Each interval's own evaluation adds u relative to its value.
+    const double u = (static_cast<double>(n) + 16.0) * kEps;
+    const Eigen::MatrixXd allowance = u * (pr.upper + pr.rounding);
+    finish((pr.lower - allowance).cwiseMax(0.0), pr.upper + allowance);
     const double gap = res.upper - res.lower;
     res.converged = !pr.exhausted && gap <= tol * res.lower;
     if (res.converged || pr.exhausted) break;

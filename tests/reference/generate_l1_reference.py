@@ -1151,7 +1151,7 @@ def main():
 
     print()
     print("%-24s %3s %3s %3s  %-26s %-22s %6s %10s %6s" %
-          ("system", "n", "p", "m", "l1_norm (30 digits)", "hinf_norm", "roots", "T", "time"))
+          ("system", "n", "p", "m", "l1_norm (25 digits)", "hinf_norm", "roots", "T", "time"))
     for name, n, p, m, l1, hinf, nr, T, dt in table:
         print("%-24s %3d %3d %3d  %-26s %-22s %6d %10.1f %6.2f" %
               (name, n, p, m, mp_str(l1, 25), mp_str(hinf, 17), nr, T, dt))

@@ -21,8 +21,11 @@
 //  * Rigorous tail: for 0 < β < −max Re λ(A), Cauchy–Schwarz with weight e^{−β t} gives
 //      ∫_T^∞ |h| ≤ √( x(T)ᵀ W_β x(T) / (2β) ),  (A+βI)ᵀ W_β + W_β (A+βI) = −cᵀc,
 //    and the march stops when the tails are below their share of the tolerance.
-// The enclosure lower ≤ ‖H‖_L1 ≤ upper is rigorous in exact arithmetic; floating-point rounding
-// is covered by a relative allowance 16 ε (n + steps) √κ(P) applied to both ends (see README).
+// The enclosure lower ≤ ‖H‖_L1 ≤ upper is rigorous in exact arithmetic. Floating-point rounding is
+// covered by an a-priori allowance on both ends: each step's propagation error u‖|Φ||x|‖₂,
+// u = (n + 16)ε, times the sensitivity √(λmax(W_β)/(2β)) of the remaining integral to a state
+// perturbation, plus u times each interval's value. It is a first-order rounding model, not
+// interval arithmetic (see README, "Numerics").
 
 #include <Eigen/Core>
 
