@@ -2,17 +2,38 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One executable per module; each test file is one concept (see STYLE.md).
+# L1ANDI_TEST_DATA_DIR: this folder (reference data under */data/); L1ANDI_CLI_PATH: the program.
 function(l1andi_add_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     L1ANDI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-    L1ANDI_CLI_PATH="$<TARGET_FILE:l1andi>")
+    L1ANDI_CLI_PATH="$<TARGET_FILE:l1andi>"
+    L1ANDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(${name} PRIVATE ${L1ANDI_JSON_WARNING_FIXES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 l1andi_add_test(lti_tests
   lti/state_space_test.cpp
   lti/lyapunov_test.cpp
-  lti/l1_norm_closed_form_test.cpp)
-target_link_libraries(lti_tests PRIVATE l1andi_lti)
+  lti/hinf_hankel_test.cpp
+  lti/l1_norm_closed_form_test.cpp
+  lti/l1_norm_reference_test.cpp
+  lti/l1_norm_properties_test.cpp)
+target_link_libraries(lti_tests PRIVATE l1andi_lti nlohmann_json::nlohmann_json)
+
+l1andi_add_test(analysis_tests
+  analysis/l1_design_test.cpp
+  analysis/bounds_reference_test.cpp)
+target_link_libraries(analysis_tests PRIVATE l1andi_analysis nlohmann_json::nlohmann_json)
+
+l1andi_add_test(design_tests
+  design/json_input_test.cpp)
+target_link_libraries(design_tests PRIVATE l1andi_design)
+
+# Runs the built program as a user would; needs the l1andi target built first.
+l1andi_add_test(cli_tests
+  cli/cli_test.cpp)
+add_dependencies(cli_tests l1andi)
+target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)

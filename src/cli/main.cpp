@@ -32,7 +32,20 @@ void add_common(CLI::App* cmd, CommonOptions& o, const std::string& what) {
   cmd->add_option("FILE", o.input, what)->required();
   cmd->add_option("--tol", o.tol,
                   "relative width of the certified enclosure of every L1 norm (default 1e-9)")
-      ->check(CLI::Range(1e-14, 0.1));
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            double v = 0.0;
+            try {
+              std::size_t used = 0;
+              v = std::stod(text, &used);
+              if (used != text.size()) return "expected a number, got '" + text + "'";
+            } catch (const std::exception&) {
+              return "expected a number, got '" + text + "'";
+            }
+            if (!(v >= 1e-14 && v <= 0.1)) return "must be in [1e-14, 0.1], got " + text;
+            return {};
+          },
+          "in [1e-14, 0.1]"));
   cmd->add_option("-o,--output", o.output,
                   "write the JSON result to this file (atomically) instead of stdout");
 }
@@ -120,6 +133,13 @@ int main(int argc, char** argv) {
   } catch (const l1andi::design::InputError& e) {
     std::cerr << e.what() << "\n";
     return kExitBadInput;
+  } catch (const l1andi::Error& e) {
+    if (e.subject() == "output") {  // an unwritable -o path: a usage error
+      std::cerr << e.what() << "\n";
+      return kExitBadInput;
+    }
+    std::cerr << "l1andi: internal error: " << e.what() << "\n";
+    return kExitInternal;
   } catch (const std::exception& e) {
     std::cerr << "l1andi: internal error: " << e.what() << "\n";
     return kExitInternal;

@@ -1,8 +1,10 @@
 #include "l1andi/design/json_input.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 namespace l1andi::design {
 namespace {
@@ -31,7 +33,85 @@ InputError::InputError(std::string file, std::string pointer, std::string messag
       pointer_(std::move(pointer)),
       message_(std::move(message)) {}
 
+namespace {
+
+// Tracks the JSON pointer of the value being parsed, so that duplicate keys (which nlohmann
+// accepts, keeping the last) can be rejected with their location.
+class DuplicateKeyGuard {
+ public:
+  explicit DuplicateKeyGuard(std::string file) : file_(std::move(file)) {}
+
+  bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using E = nlohmann::json::parse_event_t;
+    switch (event) {
+      case E::object_start:
+      case E::array_start:
+        enter_value();
+        frames_.push_back({event == E::array_start, -1, {}, {}});
+        break;
+      case E::object_end:
+      case E::array_end:
+        frames_.pop_back();
+        break;
+      case E::key: {
+        Frame& f = frames_.back();
+        const std::string key = parsed.get<std::string>();
+        f.key = key;
+        if (!f.keys.insert(key).second) {
+          throw InputError(file_, pointer(),
+                           "duplicate key (each key may appear only once in an object)");
+        }
+        break;
+      }
+      case E::value:
+        enter_value();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    long index;
+    std::set<std::string> keys;
+    std::string key;
+  };
+  void enter_value() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+  }
+  std::string pointer() const {
+    std::string out;
+    for (const Frame& f : frames_) {
+      out += "/" + (f.array ? std::to_string(f.index) : escape_pointer_token(f.key));
+    }
+    return out;
+  }
+  std::string file_;
+  std::vector<Frame> frames_;
+};
+
+// 1-based line and column of a 1-based byte offset.
+std::string line_and_column(const std::string& text, std::size_t byte) {
+  std::size_t line = 1, col = 1;
+  for (std::size_t k = 0; k + 1 < byte && k < text.size(); ++k) {
+    if (text[k] == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(col);
+}
+
+}  // namespace
+
 nlohmann::json read_json_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(path, "", "is a directory, expected a JSON file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot open the file for reading");
   std::stringstream buffer;
@@ -39,25 +119,29 @@ nlohmann::json read_json_file(const std::string& path) {
   if (in.bad()) throw InputError(path, "", "cannot read the file");
   const std::string text = buffer.str();
   try {
-    return nlohmann::json::parse(text);
+    return nlohmann::json::parse(text, DuplicateKeyGuard(path));
   } catch (const nlohmann::json::parse_error& e) {
     // parse_error::byte is 1-based; turn it into a line and column for the user.
-    std::size_t line = 1, col = 1;
-    for (std::size_t k = 0; k + 1 < e.byte && k < text.size(); ++k) {
-      if (text[k] == '\n') {
-        ++line;
-        col = 1;
-      } else {
-        ++col;
-      }
-    }
     std::ostringstream os;
-    os << "invalid JSON at line " << line << ", column " << col << " (expected valid JSON";
+    os << "invalid JSON at " << line_and_column(text, e.byte) << " (expected valid JSON";
     const std::string what = e.what();
     const auto pos = what.find("syntax error");
     if (pos != std::string::npos) os << "; " << what.substr(pos);
     os << ")";
     throw InputError(path, "", os.str());
+  } catch (const nlohmann::json::out_of_range& e) {
+    // Number overflow (e.g. 1e999): not representable as a finite double. nlohmann names the
+    // token but not its position: find the token in the text for the line and column.
+    const std::string what = e.what();
+    const auto q1 = what.find('\''), q2 = what.rfind('\'');
+    std::string where;
+    if (q1 != std::string::npos && q2 > q1) {
+      const auto at = text.find(what.substr(q1 + 1, q2 - q1 - 1));
+      if (at != std::string::npos) where = " at " + line_and_column(text, at + 1);
+    }
+    throw InputError(path, "",
+                     "number out of the range of a double" + where +
+                         " (expected finite numbers): " + what);
   }
 }
 

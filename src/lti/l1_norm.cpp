@@ -18,87 +18,127 @@ namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
-// Smallest K such that the Taylor remainder θ^{K+1}/(K+2)! of the φ₁-type series is below ε/8
-// (θ = norm of the scaled argument, ≤ 1 here, so the series converges monotonically).
-int taylor_terms(double theta) {
+// Smallest K such that the Taylor remainder θ^{K+1}/(K+2)! of the φ₁-type series is below
+// `target` (θ = norm of the scaled argument, ≤ 1 here, so the series converges monotonically).
+int taylor_terms(double theta, double target) {
   double term = 1.0;
   int k = 0;
-  while (k < 40) {
+  while (k < 60) {
     term *= theta / (k + 2);
-    if (term <= kEps / 8) break;
+    if (term <= target) break;
     ++k;
   }
   return k + 1;
 }
+
+// Extended precision (x87 80-bit on x86-64: 64-bit mantissa) for the ladder of Φ and Ψ.
+using MatrixL = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+constexpr long double kEpsL = std::numeric_limits<long double>::epsilon();
 
 // Exact quantities for one step length Δ:
 //   Φ = e^{AΔ},  Ψ = ∫₀^Δ e^{Aτ}dτ,  CΨ = C Ψ,  W_i = ∫₀^Δ e^{Aᵀτ} c_iᵀ c_i e^{Aτ} dτ.
 struct Level {
   double dt = 0.0;
   Eigen::MatrixXd Phi, Psi, CPsi;
-  std::vector<Eigen::MatrixXd> W;
+  Eigen::MatrixXd absPhi, absCPsi;  // |Φ|, |CΨ|: scales of their rounding
+  std::vector<Eigen::MatrixXd> W;  // computed on first use (Ladder::gramians)
+  MatrixL PhiL, PsiL;  // extended-precision originals of Φ and Ψ (levels ≥ 0, for doubling)
   bool ready = false;
 };
 
 // Step lengths Δ_ℓ = Δ₀ 2^ℓ with ‖A‖Δ₀ = ½, computed on demand: Taylor series for ℓ ≤ 0, the
 // doubling formulas Φ(2Δ) = Φ², Ψ(2Δ) = Ψ + ΦΨ, W(2Δ) = W + ΦᵀWΦ for ℓ > 0.
+// Why extended precision: Taylor series and doubling are backward stable with a backward error
+// ‖δA‖ ~ ε‖A‖, which for a stiff A (fast mode 1e3, slow mode 1e-2) perturbs the slow rate by
+// ε‖A‖/|λ_slow| ~ 1e-11 relative, more than the tolerance allows. Computing the ladder with a
+// 64-bit mantissa and rounding each Φ_ℓ, Ψ_ℓ once to double leaves only the componentwise
+// rounding of each step, which the allowance of l1_norm covers.
 class Ladder {
  public:
   static constexpr int kMinLevel = -60;
   static constexpr int kMaxLevel = 80;
 
   Ladder(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C, double dt0)
-      : A_(A), C_(C), dt0_(dt0), levels_(kMaxLevel - kMinLevel + 1) {
+      : A_(A), C_(C), AL_(A.cast<long double>()), dt0_(dt0),
+        levels_(kMaxLevel - kMinLevel + 1) {
     for (Eigen::Index i = 0; i < C.rows(); ++i) {
       M_.push_back(C.row(i).transpose() * C.row(i));
     }
   }
 
+  /// Φ, Ψ and CΨ of level l.
   const Level& at(int l) {
-    Level& lv = levels_[static_cast<std::size_t>(l - kMinLevel)];
+    Level& lv = level(l);
     if (lv.ready) return lv;
-    if (l <= 0) {
-      taylor(lv, std::ldexp(dt0_, l), std::ldexp(0.5, l));
+    lv.dt = std::ldexp(dt0_, l);
+    if (l < 0) {
+      // Sub-steps of a bisection: used once each, never chained, so double precision suffices.
+      taylor_phi_psi(lv, std::ldexp(0.5, l));
     } else {
-      const Level& h = at(l - 1);
-      lv.dt = 2.0 * h.dt;
-      lv.Phi = h.Phi * h.Phi;
-      lv.Psi = h.Psi + h.Phi * h.Psi;
-      lv.W.resize(h.W.size());
-      for (std::size_t i = 0; i < h.W.size(); ++i) {
-        lv.W[i] = h.W[i] + h.Phi.transpose() * h.W[i] * h.Phi;
+      if (l == 0) {
+        taylor_phi_psi_extended(lv);
+      } else {
+        const Level& h = at(l - 1);
+        lv.PhiL = h.PhiL * h.PhiL;
+        lv.PsiL = h.PsiL + h.PhiL * h.PsiL;
       }
+      lv.Phi = lv.PhiL.cast<double>();
+      lv.Psi = lv.PsiL.cast<double>();
     }
     lv.CPsi = C_ * lv.Psi;
+    lv.absPhi = lv.Phi.cwiseAbs();
+    lv.absCPsi = lv.CPsi.cwiseAbs();
     lv.ready = true;
     return lv;
   }
 
- private:
-  // Horner forms:  Ψ = Δ[I + (Δ/2)A(I + (Δ/3)A(…))],
-  //                W = Δ[M + (Δ/2)L(M + (Δ/3)L(…))],  L(Y) = AᵀY + YA, M = cᵀc.
-  void taylor(Level& lv, double dt, double theta) {
-    const Eigen::Index n = A_.rows();
-    const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
-    lv.dt = dt;
-    const int K = taylor_terms(theta);
-    Eigen::MatrixXd R = I;
-    for (int k = K; k >= 1; --k) R = I + (dt / (k + 1)) * (A_ * R);
-    lv.Psi = dt * R;
-    lv.Phi = I + A_ * lv.Psi;
-    const int KW = taylor_terms(2.0 * theta);  // ‖L‖ ≤ 2‖A‖
-    lv.W.clear();
-    for (const Eigen::MatrixXd& M : M_) {
-      Eigen::MatrixXd Y = M;
-      for (int k = KW; k >= 1; --k) {
-        Y = M + (dt / (k + 1)) * (A_.transpose() * Y + Y * A_);
+  /// W_i of level l for every output i (computed on first use: only the Cauchy–Schwarz bound of
+  /// intervals that may hold a zero crossing needs them).
+  const std::vector<Eigen::MatrixXd>& gramians(int l) {
+    Level& lv = level(l);
+    if (!lv.W.empty() || M_.empty()) return lv.W;
+    const double dt = std::ldexp(dt0_, l);
+    if (l <= 0) {
+      const int KW = taylor_terms(2.0 * std::ldexp(0.5, l), kEps / 8);  // ‖L‖ ≤ 2‖A‖
+      for (const Eigen::MatrixXd& M : M_) {
+        Eigen::MatrixXd Y = M;
+        for (int k = KW; k >= 1; --k) {
+          Y = M + (dt / (k + 1)) * (A_.transpose() * Y + Y * A_);
+        }
+        lv.W.push_back(dt * 0.5 * (Y + Y.transpose()));
       }
-      lv.W.push_back(dt * 0.5 * (Y + Y.transpose()));
+    } else {
+      const std::vector<Eigen::MatrixXd>& Wh = gramians(l - 1);
+      const Eigen::MatrixXd& Phi = at(l - 1).Phi;
+      for (const Eigen::MatrixXd& W : Wh) lv.W.push_back(W + Phi.transpose() * W * Phi);
     }
+    return lv.W;
+  }
+
+ private:
+  Level& level(int l) { return levels_[static_cast<std::size_t>(l - kMinLevel)]; }
+
+  // Horner forms:  Ψ = Δ[I + (Δ/2)A(I + (Δ/3)A(…))],  Φ = I + AΨ,
+  //                W = Δ[M + (Δ/2)L(M + (Δ/3)L(…))],  L(Y) = AᵀY + YA, M = cᵀc.
+  template <typename Mat>
+  static void taylor_series(const Mat& A, typename Mat::Scalar dt, int K, Mat& Phi, Mat& Psi) {
+    const Mat I = Mat::Identity(A.rows(), A.cols());
+    Mat R = I;
+    for (int k = K; k >= 1; --k) R = I + (dt / (k + 1)) * (A * R);
+    Psi = dt * R;
+    Phi = I + A * Psi;
+  }
+  void taylor_phi_psi(Level& lv, double theta) {
+    taylor_series<Eigen::MatrixXd>(A_, lv.dt, taylor_terms(theta, kEps / 8), lv.Phi, lv.Psi);
+  }
+  void taylor_phi_psi_extended(Level& lv) {
+    taylor_series<MatrixL>(AL_, lv.dt, taylor_terms(0.5, static_cast<double>(kEpsL) / 8), lv.PhiL,
+                           lv.PsiL);
   }
 
   const Eigen::MatrixXd& A_;
   const Eigen::MatrixXd& C_;
+  MatrixL AL_;
   double dt0_;
   std::vector<Eigen::MatrixXd> M_;
   std::vector<Level> levels_;
@@ -112,17 +152,15 @@ double quad_upper(const Eigen::MatrixXd& W, const Eigen::VectorXd& x) {
   return std::max(0.0, q) + 4.0 * (x.size() + 2) * kEps * scale;
 }
 
-// The cubic Taylor polynomial p(s) = h + h1 s + h2 s²/2 + h3 s³/6 of h(a + s) on [0, Δ]
-// (h_k = k-th derivative at a): whether it has a root there, min |p| when it has none, and
-// ∫₀^Δ |p| exactly (piecewise antiderivative between its roots).
+// A cubic p(s) = c0 + c1 s + c2 s² + c3 s³ on [0, Δ]: whether it has a root there, min |p| when
+// it has none, and ∫₀^Δ |p| exactly (piecewise antiderivative between its roots).
 struct CubicOnInterval {
   double integral_abs = 0.0;  // ∫₀^Δ |p(s)| ds
   double min_abs = 0.0;       // min over [0, Δ] of |p| (0 if p has a root there)
   bool has_root = false;
 };
 
-CubicOnInterval analyse_cubic(double h0, double h1, double h2, double h3, double dt) {
-  const double c0 = h0, c1 = h1, c2 = 0.5 * h2, c3 = h3 / 6.0;
+CubicOnInterval analyse_cubic(double c0, double c1, double c2, double c3, double dt) {
   auto p = [&](double s) { return c0 + s * (c1 + s * (c2 + s * c3)); };
   auto F = [&](double s) { return s * (c0 + s * (c1 / 2 + s * (c2 / 3 + s * c3 / 4))); };
   // Break points: the ends and the critical points (roots of p' = c1 + 2c2 s + 3c3 s²) inside,
@@ -193,10 +231,13 @@ struct Interval {
 struct Problem {
   const Eigen::MatrixXd& A;
   const Eigen::MatrixXd& C;
-  Eigen::MatrixXd CA, CA2, CA3;  // C A^k: the derivatives h^(k) = C A^k x
-  Eigen::MatrixXd A4;            // A⁴, for the Taylor remainder
+  Eigen::MatrixXd CA;            // C A: the derivative h' = C A x
+  Eigen::MatrixXd A4;            // A⁴, for the interpolation remainder
   Eigen::MatrixXd CAinv;         // C A⁻¹, for the exact integral of the tail
   Eigen::MatrixXd sensitivity;   // (i, l): √(W_β,i(l,l)/(2β)) ≥ ∫|c_i e^{At} e_l| dt
+  // h_ij ≡ 0: all Markov parameters c_i A^k b_j (k < n) are exactly zero (Cayley–Hamilton).
+  // Only structural zeros are exact in floating point, which is the case this catches.
+  Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> structural_zero;
   Eigen::MatrixXd P;             // AᵀP + PA = −I (certified)
   Eigen::VectorXd gamma;         // γ_i = ‖c_i‖_{P⁻¹} = √(c_i P⁻¹ c_iᵀ)
   std::vector<Eigen::MatrixXd> Wbeta;  // weighted tail Gramians per output
@@ -215,30 +256,32 @@ struct Budget {
 constexpr int kMaxDepth = 48;
 constexpr long kMaxLeavesPerEntryStep = 1 << 14;
 
-// The local data of h_i at the start a of an interval: value, three derivatives, and
-// κ = γ_i ‖A⁴ x(a)‖_P ≥ sup_{s ≥ 0} |h''''(a + s)|  (P-norm non-expansive, see header).
+// The local data of h_i at a point: value h, derivative d = h', and
+// κ = γ_i ‖A⁴ x‖_P ≥ sup_{s ≥ 0} |h''''(· + s)|  (the P-norm is non-expansive, see header).
 struct Jet {
-  double h0, h1, h2, h3, kappa;
+  double h, d, kappa;
 };
 
 Jet jet_at(const Problem& pb, Eigen::Index i, const Eigen::VectorXd& x) {
-  return {pb.C.row(i).dot(x), pb.CA.row(i).dot(x), pb.CA2.row(i).dot(x), pb.CA3.row(i).dot(x),
-          pb.gamma(i) * pb.p_norm(pb.A4 * x)};
+  return {pb.C.row(i).dot(x), pb.CA.row(i).dot(x), pb.gamma(i) * pb.p_norm(pb.A4 * x)};
 }
 
-// Bounds on ∫_I |h_i| over I = [a, a + Δ_ℓ] from the state x(a), the jet at a and the exact
-// integral of h over I:
-//   |h(a+s) − p(s)| ≤ κ s⁴/24, so  ∫|p| − κΔ⁵/120 ≤ ∫_I|h| ≤ ∫|p| + κΔ⁵/120,
-//   and if p has no root on I and min|p| > κΔ⁴/24, h has none either: ∫_I|h| = |∫_I h|.
+// Bounds on ∫_I |h_i| over I = [a, a + Δ_ℓ] from the state x(a), the jets at both ends and the
+// exact integral of h over I. With p the cubic Hermite interpolant of (h, h') at both ends,
+//   |h(a+s) − p(s)| ≤ κ s²(Δ−s)²/24 ≤ κΔ⁴/384, so ∫|p| − κΔ⁵/720 ≤ ∫_I|h| ≤ ∫|p| + κΔ⁵/720,
+//   and if p has no root on I and min|p| > κΔ⁴/384, h has none either: ∫_I|h| = |∫_I h|.
 //   Always |∫_I h| ≤ ∫_I|h| ≤ √(Δ ∫_I h²) (Cauchy–Schwarz).
-Interval refine(Problem& pb, Eigen::Index i, const Eigen::VectorXd& xa, int level, const Jet& jet,
-                double integral, double budget, int depth) {
+Interval refine(Problem& pb, Eigen::Index i, const Eigen::VectorXd& xa, int level, const Jet& ja,
+                double hb, double db, double integral, double budget, int depth) {
   const Level& lv = pb.ladder.at(level);
   const double dt = lv.dt;
   const double abs_int = std::abs(integral);
   const double dt4 = dt * dt * dt * dt;
-  const double sup_rem = jet.kappa * dt4 / 24.0;
-  const CubicOnInterval cubic = analyse_cubic(jet.h0, jet.h1, jet.h2, jet.h3, dt);
+  const double sup_rem = ja.kappa * dt4 / 384.0;
+  const double slope = (hb - ja.h) / dt;
+  const CubicOnInterval cubic =
+      analyse_cubic(ja.h, ja.d, (3.0 * slope - 2.0 * ja.d - db) / dt,
+                    (ja.d + db - 2.0 * slope) / (dt * dt), dt);
   Interval r;
   r.leaves = 1;
   if (!cubic.has_root && cubic.min_abs > sup_rem) {
@@ -246,10 +289,14 @@ Interval refine(Problem& pb, Eigen::Index i, const Eigen::VectorXd& xa, int leve
     r.easy = cubic.min_abs > 16.0 * sup_rem;  // would still certify at twice the step
     return r;
   }
-  const double int_rem = jet.kappa * dt4 * dt / 120.0;
-  const double cs = std::sqrt(dt * quad_upper(lv.W[static_cast<std::size_t>(i)], xa));
-  r.upper = std::min(cubic.integral_abs + int_rem, cs);
-  r.lower = std::min(r.upper, std::max(abs_int, cubic.integral_abs - int_rem));
+  const double int_rem = ja.kappa * dt4 * dt / 720.0;
+  r.upper = cubic.integral_abs + int_rem;
+  r.lower = std::max(abs_int, cubic.integral_abs - int_rem);
+  if (r.upper - r.lower > budget) {  // try the Cauchy–Schwarz bound (needs the Gramians)
+    const Eigen::MatrixXd& W = pb.ladder.gramians(level)[static_cast<std::size_t>(i)];
+    r.upper = std::min(r.upper, std::sqrt(dt * quad_upper(W, xa)));
+  }
+  r.lower = std::min(r.upper, r.lower);
   r.uncertified = r.upper > r.lower ? 1 : 0;  // equal: h ≡ 0 here (structural zero)
   if (r.upper - r.lower <= budget) {
     r.easy = r.upper - r.lower <= budget / 32.0;  // Δ⁵ scaling: doubling costs 32×
@@ -264,13 +311,14 @@ Interval refine(Problem& pb, Eigen::Index i, const Eigen::VectorXd& xa, int leve
   const Eigen::VectorXd xm = half.Phi * xa;
   const double int_left = half.CPsi.row(i).dot(xa);
   const double int_right = half.CPsi.row(i).dot(xm);
-  const Interval left = refine(pb, i, xa, level - 1, jet, int_left, budget / 2, depth + 1);
+  const Jet jm = jet_at(pb, i, xm);
+  const Interval left =
+      refine(pb, i, xa, level - 1, ja, jm.h, jm.d, int_left, budget / 2, depth + 1);
   if (left.truncated || left.leaves > kMaxLeavesPerEntryStep) {
     r.truncated = true;  // give up on the split, keep this interval's own (valid) bounds
     return r;
   }
-  const Interval right =
-      refine(pb, i, xm, level - 1, jet_at(pb, i, xm), int_right, budget / 2, depth + 1);
+  const Interval right = refine(pb, i, xm, level - 1, jm, hb, db, int_right, budget / 2, depth + 1);
   Interval sum;
   // Both the parent's and the children's bounds are valid: keep the better of each.
   sum.lower = std::max(left.lower + right.lower, r.lower);
@@ -283,7 +331,8 @@ Interval refine(Problem& pb, Eigen::Index i, const Eigen::VectorXd& xa, int leve
 
 struct PassResult {
   Eigen::MatrixXd lower, upper;  // entry bounds without D
-  Eigen::MatrixXd rounding;  // Σ_k s_iᵀ |Φ_k| |x_j(t_k)|: first-order rounding sensitivity (i, j)
+  // First-order rounding scale of entry (i, j), in units of ε (see the allowance in l1_norm).
+  Eigen::MatrixXd rounding;
   double horizon = 0.0;
   long steps = 0, leaves = 0, uncertified = 0;
   bool truncated = false;
@@ -298,8 +347,9 @@ PassResult run_pass(Problem& pb, const Eigen::MatrixXd& B, const Eigen::MatrixXd
   out.lower = Eigen::MatrixXd::Zero(p, m);
   out.upper = Eigen::MatrixXd::Zero(p, m);
   out.rounding = Eigen::MatrixXd::Zero(p, m);
-  Eigen::MatrixXd X = B, X1(n, m), H0 = pb.C * B, H1(p, m), H2(p, m), H3(p, m), Ints(p, m);
-  Eigen::MatrixXd A4X(n, m), tails(p, m);
+  // Values and derivatives of h at the start (H0, D0) and the end (H1, D1) of the step.
+  Eigen::MatrixXd X = B, X1(n, m), H0 = pb.C * B, D0 = pb.CA * B, H1(p, m), D1(p, m), Ints(p, m);
+  Eigen::MatrixXd A4X(n, m), tails(p, m), absX(n, m);
   Eigen::VectorXd kappa_x(m);
   double t = 0.0;
   int level = 0;
@@ -311,9 +361,9 @@ PassResult run_pass(Problem& pb, const Eigen::MatrixXd& B, const Eigen::MatrixXd
     }
     const Level& lv = pb.ladder.at(level);
     Ints.noalias() = lv.CPsi * X;
-    H1.noalias() = pb.CA * X;
-    H2.noalias() = pb.CA2 * X;
-    H3.noalias() = pb.CA3 * X;
+    X1.noalias() = lv.Phi * X;
+    H1.noalias() = pb.C * X1;
+    D1.noalias() = pb.CA * X1;
     A4X.noalias() = pb.A4 * X;
     for (Eigen::Index j = 0; j < m; ++j) kappa_x(j) = pb.p_norm(A4X.col(j));
     bool all_easy = true;
@@ -321,12 +371,13 @@ PassResult run_pass(Problem& pb, const Eigen::MatrixXd& B, const Eigen::MatrixXd
     for (Eigen::Index j = 0; j < m; ++j) {
       const Eigen::VectorXd xj = X.col(j);
       for (Eigen::Index i = 0; i < p; ++i) {
-        const Jet jet{H0(i, j), H1(i, j), H2(i, j), H3(i, j), pb.gamma(i) * kappa_x(j)};
+        if (pb.structural_zero(i, j)) continue;
+        const Jet ja{H0(i, j), D0(i, j), pb.gamma(i) * kappa_x(j)};
         // Local budget: a fraction of this step's own contribution, plus an absolute floor
         // (per second) so that entries far below the norm are not resolved needlessly.
-        const double scale = std::max(std::abs(Ints(i, j)), lv.dt * std::abs(jet.h0));
+        const double scale = std::max(std::abs(Ints(i, j)), lv.dt * std::abs(ja.h));
         const double b = budget.tol * (budget.local_fraction * scale + budget.floor_per_s * lv.dt);
-        const Interval r = refine(pb, i, xj, level, jet, Ints(i, j), b, 0);
+        const Interval r = refine(pb, i, xj, level, ja, H1(i, j), D1(i, j), Ints(i, j), b, 0);
         out.lower(i, j) += r.lower;
         out.upper(i, j) += r.upper;
         out.leaves += r.leaves - 1;
@@ -338,11 +389,17 @@ PassResult run_pass(Problem& pb, const Eigen::MatrixXd& B, const Eigen::MatrixXd
     }
     ++out.steps;
     t += lv.dt;
-    X1.noalias() = lv.Phi.cwiseAbs() * X.cwiseAbs();
-    out.rounding.noalias() += pb.sensitivity * X1;
-    X1.noalias() = lv.Phi * X;
+    // Rounding of this step, in units of ε, with u_ℓ = n + 16 + 4 max(ℓ, 0) (products, the
+    // Taylor series, and 2 roundings per doubling of Φ, Ψ): the propagation error
+    // u_ℓ |Φ||x| seen through the sensitivities s_il, and the evaluation error of the exact
+    // integrals, u_ℓ |CΨ||x| (twice: the bisection leaves are rounded too).
+    const double u_step = static_cast<double>(n) + 16.0 + 4.0 * std::max(level, 0);
+    absX = X.cwiseAbs();
+    out.rounding.noalias() += u_step * (pb.sensitivity * (lv.absPhi * absX));
+    out.rounding.noalias() += (2.0 * u_step) * (lv.absCPsi * absX);
     X.swap(X1);
-    H0.noalias() = pb.C * X;
+    H0.swap(H1);
+    D0.swap(D1);
     running = std::max(running, ((out.lower + Dabs).rowwise().sum()).maxCoeff());
 
     // Rigorous tail beyond t, per row (sum over the inputs).
@@ -358,13 +415,15 @@ PassResult run_pass(Problem& pb, const Eigen::MatrixXd& B, const Eigen::MatrixXd
       out.upper += tails;
       // ∫_T^∞ |h| ≥ |∫_T^∞ h| = |c (−A)⁻¹ x(T)|: exact, and tight for a tail without sign change.
       out.lower += (pb.CAinv * X).cwiseAbs();
+      out.rounding.noalias() +=
+          (static_cast<double>(n) + 16.0) * (pb.CAinv.cwiseAbs() * X.cwiseAbs());
       break;
     }
     // Step control: double when every entry was certified with room, halve when bisection was
     // heavy (zero crossings closer than the step).
     if (most_leaves > 8 && level > Ladder::kMinLevel + 8) {
       --level;
-    } else if (all_easy && level < Ladder::kMaxLevel) {
+    } else if ((all_easy || most_leaves == 1) && level < Ladder::kMaxLevel) {
       ++level;
     }
   }
@@ -439,7 +498,7 @@ L1NormResult l1_norm(const StateSpace& sys, const L1NormOptions& options) {
   const double anorm = A.cwiseAbs().rowwise().sum().maxCoeff();  // ‖A‖_∞ ≥ spectral radius
   const Eigen::MatrixXd A2 = A * A;
   const Eigen::MatrixXd CAinv = A.transpose().partialPivLu().solve(C.transpose()).transpose();
-  Problem pb{A, C, C * A, C * A2, C * A2 * A, A2 * A2, CAinv, Eigen::MatrixXd(p, n), P,
+  Problem pb{A,     C, C * A, A2 * A2, CAinv, Eigen::MatrixXd(p, n), {}, P,
              Eigen::VectorXd(p), {},
              0.5 * (-abscissa), Ladder(A, C, 0.5 / anorm)};
   const Eigen::MatrixXd PinvCt = llt.solve(C.transpose());
@@ -448,6 +507,14 @@ L1NormResult l1_norm(const StateSpace& sys, const L1NormOptions& options) {
     pb.Wbeta.push_back(solver.solve(C.row(i).transpose() * C.row(i), pb.beta));
   }
 
+  {
+    pb.structural_zero.setConstant(p, m, true);
+    Eigen::MatrixXd AkB = sys.B();
+    for (Eigen::Index k = 0; k < n; ++k) {
+      pb.structural_zero = pb.structural_zero.array() && (C * AkB).array() == 0.0;
+      AkB = A * AkB;
+    }
+  }
   for (Eigen::Index i = 0; i < p; ++i) {
     pb.sensitivity.row(i) =
         (pb.Wbeta[static_cast<std::size_t>(i)].diagonal().cwiseMax(0.0) / (2.0 * pb.beta))
@@ -480,11 +547,10 @@ L1NormResult l1_norm(const StateSpace& sys, const L1NormOptions& options) {
     res.sign_change_intervals = pr.uncertified;
     res.horizon_s = pr.horizon;
     // Rounding allowance (see header). Step k perturbs x_j componentwise by at most
-    // u |Φ||x_j| with u = (n + 16)ε (product rounding plus the error of Φ itself); a perturbation
-    // of component l changes the remaining ∫|h_i| by at most ∫|c_i e^{At} e_l| ≤ s_il, the tail
-    // bound from state e_l. Each interval's own evaluation adds u relative to its value.
-    const double u = (static_cast<double>(n) + 16.0) * kEps;
-    const Eigen::MatrixXd allowance = u * (pr.upper + pr.rounding);
+    // u |Φ||x_j| (u = u_ℓ ε); a perturbation of component l changes the remaining ∫|h_i| by at
+    // most ∫|c_i e^{At} e_l| ≤ s_il, the tail bound from state e_l. The exact integrals carry
+    // their own evaluation error u |CΨ||x|. run_pass accumulates both in pr.rounding.
+    const Eigen::MatrixXd allowance = kEps * pr.rounding;
     finish((pr.lower - allowance).cwiseMax(0.0), pr.upper + allowance);
     const double gap = res.upper - res.lower;
     res.converged = !pr.exhausted && gap <= tol * res.lower;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <sstream>
 
 #include <Eigen/Cholesky>
@@ -71,7 +72,12 @@ LyapunovSolution solve_lyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd&
   s.P = solver.solve(Q);
   const Eigen::MatrixXd R = A.transpose() * s.P + s.P * A + Q;
   s.relative_residual = qnorm > 0 ? R.norm() / qnorm : R.norm();
-  s.accurate = s.relative_residual <= kLyapunovResidualTolerance;
+  // Bartels–Stewart is backward stable: the residual is O(n ε (‖A‖‖P‖ + ‖Q‖)); 64 covers the
+  // Schur form, the two unitary transformations and the triangular solve.
+  const double n = static_cast<double>(A.rows());
+  s.residual_tolerance = 64.0 * n * std::numeric_limits<double>::epsilon() *
+                         (2.0 * A.norm() * s.P.norm() + qnorm) / (qnorm > 0 ? qnorm : 1.0);
+  s.accurate = s.relative_residual <= s.residual_tolerance;
   if (A.rows() > 0) {
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(s.P, Eigen::EigenvaluesOnly);
     s.lambda_min = eig.eigenvalues().minCoeff();

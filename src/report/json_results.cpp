@@ -1,7 +1,11 @@
 #include "l1andi/report/json_results.hpp"
 
+#include "l1andi/core/error.hpp"
+
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -115,21 +119,24 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   const fs::path tmp = dir / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()));
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path + ": cannot create the temporary file " + tmp.string());
+    if (!out) {
+      throw Error("output", path + ": cannot create the output file (temporary " + tmp.string() +
+                                ": " + std::strerror(errno) + ")");
+    }
     out << text;
     out.flush();
     if (!out) {
       out.close();
       std::error_code ec;
       fs::remove(tmp, ec);
-      throw std::runtime_error(path + ": write failed");
+      throw Error("output", path + ": writing the output file failed");
     }
   }
   std::error_code ec;
   fs::rename(tmp, target, ec);
   if (ec) {
     fs::remove(tmp, ec);
-    throw std::runtime_error(path + ": cannot rename the temporary file into place");
+    throw Error("output", path + ": cannot rename the temporary file into place (" + ec.message() + ")");
   }
 }
 

@@ -35,17 +35,16 @@ struct LyapunovSolution {
   Eigen::MatrixXd P;
   /// ‖AᵀP + PA + Q‖_F / ‖Q‖_F (0 if Q = 0).
   double relative_residual = 0.0;
-  /// Residual below kLyapunovResidualTolerance.
+  /// The residual a backward-stable solve can guarantee for this problem:
+  /// 64 n ε (2‖A‖_F‖P‖_F + ‖Q‖_F)/‖Q‖_F.
+  double residual_tolerance = 0.0;
+  /// relative_residual ≤ residual_tolerance.
   bool accurate = false;
   /// Cholesky of P succeeded and λmin(P) > 0.
   bool positive_definite = false;
   double lambda_min = 0.0;  ///< smallest eigenvalue of P
   double lambda_max = 0.0;  ///< largest eigenvalue of P
 };
-
-/// Accepted relative residual. Backward-stable Bartels–Stewart leaves a residual of order
-/// n·ε·‖A‖‖P‖/‖Q‖; 1e-9 leaves room for condition numbers ‖A‖‖P‖/‖Q‖ up to ~1e5 at n = 12.
-inline constexpr double kLyapunovResidualTolerance = 1e-9;
 
 /// Solves AᵀP + PA = −Q and checks residual and definiteness. Throws l1andi::Error naming "A" or
 /// "Q" for bad shapes, non-finite entries, a non-symmetric Q, or a singular equation.

@@ -23,7 +23,7 @@ nlohmann::json l1_norm_json(const lti::StateSpace& sys, const lti::L1NormResult&
 nlohmann::json l1_design_json(const analysis::L1DesignAnalysis& a, double relative_tolerance);
 
 /// Writes `text` to `path` through a temporary file in the same folder, renamed when complete,
-/// so that a reader never sees a half-written file. Throws std::runtime_error on failure.
+/// so that a reader never sees a half-written file. Throws l1andi::Error("output", …) on failure.
 void write_file_atomically(const std::string& path, const std::string& text);
 
 }  // namespace l1andi::report
