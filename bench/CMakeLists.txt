@@ -1,3 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(l1andi_bench l1_norm_bench.cpp)
-target_link_libraries(l1andi_bench PRIVATE l1andi_analysis benchmark::benchmark)
+target_link_libraries(l1andi_bench PRIVATE l1andi_analysis benchmark::benchmark
+                      nlohmann_json::nlohmann_json)
+target_compile_definitions(l1andi_bench PRIVATE L1ANDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(l1andi_bench PRIVATE ${L1ANDI_JSON_WARNING_FIXES})
