@@ -508,4 +508,60 @@ INSTANTIATE_TEST_SUITE_P(
         BadDesign{"QRagged", R"({"Q": [[2], [1, 2]]})", "/Q/1", "entries"}),
     [](const auto& info) { return info.param.name; });
 
+// ---- The done-when criteria through the program ---------------------------------------------
+// `l1andi l1norm` on every system of the 25-digit reference set (tests/lti/data, generator
+// tests/reference/generate_l1_reference.py): estimate within 1e-8 relative (the issue's figure)
+// and lower ≤ truth ≤ upper (1e-15 slack for the reference's own rounding to a double).
+TEST_F(Cli, L1normAgreesWithIndependentHighPrecisionValues) {
+  const json ref = json::parse(slurp(std::string(L1ANDI_TEST_DATA_DIR) + "/lti/data/l1_reference.json"));
+  for (const json& s : ref.at("systems")) {
+    const std::string name = s.at("name").get<std::string>();
+    SCOPED_TRACE(name);
+    const std::string in =
+        write_json(name + ".json", {{"A", s.at("A")}, {"B", s.at("B")}, {"C", s.at("C")}, {"D", s.at("D")}});
+    const RunResult r = run("l1norm " + quote(in));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json j = json::parse(r.out);
+    const double truth = s.at("l1_norm").get<double>();
+    EXPECT_NEAR(j.at("l1_norm").get<double>(), truth, 1e-8 * truth);
+    EXPECT_LE(j.at("lower").get<double>(), truth * (1 + 1e-15));
+    EXPECT_GE(j.at("upper").get<double>(), truth * (1 - 1e-15));
+  }
+}
+
+// `l1andi bounds` on every case of the independent bounds reference (tests/analysis/data,
+// generator tests/reference/generate_bounds_reference.py): every number within 1e-8 relative,
+// nulls exactly where the reference has them (condition (16) failed).
+TEST_F(Cli, BoundsAgreesWithIndependentEvaluation) {
+  const std::string dir = std::string(L1ANDI_TEST_DATA_DIR) + "/analysis/data/";
+  const json ref = json::parse(slurp(dir + "bounds_reference.json"));
+  for (const json& c : ref.at("cases")) {
+    const std::string name = c.at("name").get<std::string>();
+    SCOPED_TRACE(name);
+    const RunResult r = run("bounds " + quote(dir + "bounds_case_" + name + ".json"));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json j = json::parse(r.out);
+    for (const auto& [key, expected] : c.at("expected").items()) {
+      SCOPED_TRACE(key);
+      ASSERT_TRUE(j.contains(key));
+      const json& got = j.at(key);
+      if (expected.is_null()) {
+        EXPECT_TRUE(got.is_null());
+      } else if (expected.is_boolean()) {
+        EXPECT_EQ(got.get<bool>(), expected.get<bool>());
+      } else if (expected.is_number()) {
+        const double e = expected.get<double>();
+        EXPECT_NEAR(got.get<double>(), e, 1e-8 * std::abs(e) + 1e-300);
+      } else {  // P: a matrix; entries within 1e-8 of the largest entry
+        double scale = 0.0;
+        for (const json& row : expected)
+          for (const json& v : row) scale = std::max(scale, std::abs(v.get<double>()));
+        for (std::size_t i = 0; i < expected.size(); ++i)
+          for (std::size_t k = 0; k < expected[i].size(); ++k)
+            EXPECT_NEAR(got[i][k].get<double>(), expected[i][k].get<double>(), 1e-8 * scale);
+      }
+    }
+  }
+}
+
 }  // namespace
