@@ -94,9 +94,11 @@ lti::StateSpace low_pass_filter(Eigen::Index m, double a) {
 lti::StateSpace h1_system(const Eigen::MatrixXd& A_m, const Eigen::MatrixXd& G, double a) {
   const Eigen::Index m = A_m.rows();
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(m, m);
-  const lti::StateSpace one_minus_c(-a * I, I, -a * I, I);  // I − C(s) = s/(s + a)·I
-  const lti::StateSpace phi(A_m, G, I);                     // Φ(s) = (sI − A_m)⁻¹ G
-  return lti::series(one_minus_c, phi);
+  // I − C(s) = s/(s + a)·I is scalar, so it commutes with G: H1 = (sI − A_m)⁻¹ (I − C(s)) G.
+  // Realised as the series of (I − C(s))G and (sI − A_m)⁻¹, G sits in B only (well scaled A).
+  const lti::StateSpace one_minus_c_times_g(-a * I, G, -a * I, G);
+  const lti::StateSpace resolvent(A_m, I, I);  // (sI − A_m)⁻¹
+  return lti::series(one_minus_c_times_g, resolvent);
 }
 
 lti::StateSpace c_phi_inv_system(const Eigen::MatrixXd& A_m, const Eigen::MatrixXd& G,

@@ -431,13 +431,44 @@ PassResult run_pass(Problem& pb, const Eigen::MatrixXd& B, const Eigen::MatrixXd
   return out;
 }
 
+L1NormResult l1_norm_scaled(const StateSpace& sys, const L1NormOptions& options);
+
+// 2^k nearest to 1/max|M| (1 for a zero matrix): scaling by it is exact in binary floating point.
+double power_of_two_normaliser(const Eigen::MatrixXd& M) {
+  const double mx = M.size() ? M.cwiseAbs().maxCoeff() : 0.0;
+  if (!(mx > 0.0)) return 1.0;
+  return std::ldexp(1.0, -std::ilogb(mx));
+}
+
 }  // namespace
 
+// The norm is linear in (B, C, D) jointly: H → s_b s_c H. Scaling B and C by powers of two
+// brings them to unit size, so that squared quantities (cᵀc, h², the Gramians) neither underflow
+// nor overflow, and the results are scaled back exactly.
 L1NormResult l1_norm(const StateSpace& sys, const L1NormOptions& options) {
   if (!(options.relative_tolerance > 0.0) || !(options.relative_tolerance < 1.0)) {
     throw Error("tol", "relative tolerance must be in (0, 1), got " +
                            std::to_string(options.relative_tolerance));
   }
+  const double sb = power_of_two_normaliser(sys.B()), sc = power_of_two_normaliser(sys.C());
+  if (sb == 1.0 && sc == 1.0) return l1_norm_scaled(sys, options);
+  L1NormResult r = l1_norm_scaled(
+      StateSpace(sys.A(), sb * sys.B(), sc * sys.C(), (sb * sc) * sys.D()), options);
+  const double back = 1.0 / sb / sc;  // two exact steps (each a power of two)
+  r.value *= back;
+  r.lower *= back;
+  r.upper *= back;
+  r.row_norms *= back;
+  r.row_lower *= back;
+  r.row_upper *= back;
+  r.entry_lower *= back;
+  r.entry_upper *= back;
+  return r;
+}
+
+namespace {
+
+L1NormResult l1_norm_scaled(const StateSpace& sys, const L1NormOptions& options) {
   const Eigen::Index n = sys.states(), m = sys.inputs(), p = sys.outputs();
   const Eigen::MatrixXd Dabs = sys.D().cwiseAbs();
   L1NormResult res;
@@ -563,4 +594,5 @@ L1NormResult l1_norm(const StateSpace& sys, const L1NormOptions& options) {
   return res;
 }
 
+}  // namespace
 }  // namespace l1andi::lti

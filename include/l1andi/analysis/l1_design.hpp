@@ -74,7 +74,7 @@ L1DesignAnalysis analyse_l1_design(const L1DesignInputs& in, double relative_tol
 
 /// C(s) = a/(s + a) I_m as a state space (a = λ K_D).
 lti::StateSpace low_pass_filter(Eigen::Index m, double a);
-/// H1(s) = (sI − A_m)⁻¹ G (I − C(s)): the series of I − C(s) and Φ(s) = (sI − A_m)⁻¹G; n = 2m.
+/// H1(s) = (sI − A_m)⁻¹ G (I − C(s)) = (sI − A_m)⁻¹ (I − C(s)) G (scalar filter); n = 2m.
 lti::StateSpace h1_system(const Eigen::MatrixXd& A_m, const Eigen::MatrixXd& G, double a);
 /// C(s)Φ⁻¹(s) = a G⁻¹[I − (aI + A_m)/(s + a)] (biproper, feedthrough a G⁻¹; NOTES §4).
 lti::StateSpace c_phi_inv_system(const Eigen::MatrixXd& A_m, const Eigen::MatrixXd& G, double a);
