@@ -53,11 +53,32 @@ add_library(l1andi_analysis
   src/analysis/l1_design.cpp)
 target_link_libraries(l1andi_analysis PUBLIC l1andi_lti)
 
+# Airframes: atmosphere, aerodynamics/propulsion models, rigid body with CG offset, actuators,
+# trim and linearisation.
+add_library(l1andi_airframe
+  src/airframe/atmosphere.cpp
+  src/airframe/rigid_body.cpp
+  src/airframe/airframe_model.cpp
+  src/airframe/rcam.cpp
+  src/airframe/actuators.cpp
+  src/airframe/trim.cpp
+  src/airframe/trim_ipopt.cpp
+  src/airframe/linearise.cpp)
+target_link_libraries(l1andi_airframe PUBLIC l1andi_core PRIVATE PkgConfig::IPOPT)
+
 # The `design` layer: JSON ⇄ typed inputs with JSON-pointer errors. Only it (and cli) read JSON.
+# The design schema is compiled into the program (one source of truth, see design_file.hpp).
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS designs/schema/design.schema.json)
+file(READ designs/schema/design.schema.json L1ANDI_DESIGN_SCHEMA_JSON)
+configure_file(include/l1andi/design/design_schema_text.hpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/l1andi/design/design_schema_text.hpp @ONLY)
+find_package(valijson REQUIRED)
 add_library(l1andi_design
   src/design/json_input.cpp
-  src/design/lti_files.cpp)
-target_link_libraries(l1andi_design PUBLIC l1andi_analysis nlohmann_json::nlohmann_json)
+  src/design/lti_files.cpp
+  src/design/design_file.cpp)
+target_link_libraries(l1andi_design PUBLIC l1andi_analysis l1andi_airframe nlohmann_json::nlohmann_json
+                      PRIVATE valijson)
 
 # The `report` layer: JSON results and atomic output files. Only it writes documents.
 add_library(l1andi_report

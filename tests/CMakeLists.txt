@@ -28,6 +28,12 @@ l1andi_add_test(analysis_tests
   analysis/bounds_reference_test.cpp)
 target_link_libraries(analysis_tests PRIVATE l1andi_analysis nlohmann_json::nlohmann_json)
 
+l1andi_add_test(airframe_tests
+  airframe/atmosphere_test.cpp
+  airframe/rcam_test.cpp
+  airframe/rigid_body_test.cpp)
+target_link_libraries(airframe_tests PRIVATE l1andi_airframe)
+
 l1andi_add_test(design_tests
   design/json_input_test.cpp)
 target_link_libraries(design_tests PRIVATE l1andi_design)

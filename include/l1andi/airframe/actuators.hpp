@@ -1,0 +1,42 @@
+#pragma once
+// First-order actuators with position and rate limits (NOTES §7, airframes.md §1.9):
+//   δ̇ = sat_rate( ω (sat_pos(δ_cmd) − δ) ),
+// ω = 1/τ the bandwidth. The command is saturated to the position limits first, so the state
+// stays inside them when it starts inside. Units: rad and rad/s for surfaces, the model's unit
+// (per s) for throttles.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace l1andi::airframe {
+
+struct ActuatorChannel {
+  std::string name;             ///< "aileron", "elevator", "rudder", "throttle_1", …
+  double bandwidth_rad_s = 0;   ///< ω = 1/τ, > 0
+  double min = 0, max = 0;      ///< position limits (rad, or the throttle unit)
+  double rate_limit = 0;        ///< |δ̇| limit (rad/s or unit/s), > 0; +∞ for none
+  bool confirmed = true;        ///< false where the data sheet marks the value unverified [U]
+};
+
+struct ActuatorSet {
+  std::string name;                      ///< "paper" or "rcam"
+  std::vector<ActuatorChannel> channels;  ///< surfaces (aileron, elevator, rudder), then throttles
+
+  /// Throws l1andi::Error naming the channel for non-positive bandwidths/rate limits or min ≥ max.
+  void validate() const;
+  /// δ̇ for all channels (sizes: channels.size()).
+  Eigen::VectorXd derivative(const Eigen::VectorXd& position, const Eigen::VectorXd& command) const;
+  /// The command saturated to the position limits.
+  Eigen::VectorXd saturate(const Eigen::VectorXd& command) const;
+};
+
+/// The paper's set (NOTES §7): 60 rad/s; aileron ±21.5°, 80°/s; elevator ±25°, 60°/s; rudder
+/// ±30°, 70°/s (Table 2 rows read as aileron, elevator, rudder); throttles from RCAM.
+ActuatorSet paper_actuators(int engines);
+/// RCAM's own (airframes.md §1.9): lags 0.15/0.15/0.30 s, engine 1.5 s; aileron ±25°, tailplane
+/// −25° … +10°, rudder ±30°, throttle 0.5° … 10°; the rate limits are unverified [U].
+ActuatorSet rcam_actuators(int engines);
+
+}  // namespace l1andi::airframe

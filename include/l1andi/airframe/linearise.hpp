@@ -1,0 +1,40 @@
+#pragma once
+// Linearisation of the plant at an operating point, and the controller's nominal rate model.
+//
+//   δẋ = A δx + B δu,  x: the 12 rigid-body states (rigid_body.hpp), u = [δa, δe, δr, δth_1 …].
+//   Rate loop (used by the L1 and MRAC baselines, NOTES §3): A_p = ∂ω̇/∂ω, B_p = ∂ω̇/∂δ (3×3
+//   blocks of A and B, the true plant with its CG offset).
+//   Paper (67): ω̇ = f1(x) + G1(x) δ for the controller's nominal model (Δr = 0, nominal inertia):
+//   the CG effects reach the controller only as the disturbance (NOTES §6).
+// Derivatives by central differences with per-variable steps h_i = 1e-6 max(1, |x_i|):
+// truncation O(h²) and rounding O(ε/h) both near 1e-10 relative for these smooth models.
+
+#include <Eigen/Core>
+
+#include "l1andi/airframe/airframe_model.hpp"
+#include "l1andi/airframe/trim.hpp"
+
+namespace l1andi::airframe {
+
+struct Linearisation {
+  Eigen::MatrixXd A;  ///< 12 × 12
+  Eigen::MatrixXd B;  ///< 12 × (3 + engines)
+  Mat3 A_p = Mat3::Zero(), B_p = Mat3::Zero();
+  Mat3 G1 = Mat3::Zero();
+  Vec3 f1 = Vec3::Zero();
+};
+
+/// Nominal rate dynamics of (67): G1 = ∂ω̇/∂δ and f1 = ω̇ − G1 δ with Δr = 0 and the model's
+/// nominal inertia scaled to `mass_kg` (the controller knows the mass, not the CG shift).
+struct RateDynamics {
+  Vec3 f1 = Vec3::Zero();
+  Mat3 G1 = Mat3::Zero();
+};
+RateDynamics nominal_rate_dynamics(const AirframeModel& model, const MassProperties& nominal,
+                                   const StateVector& x, const Controls& u);
+
+/// A, B, A_p, B_p of the true plant (mass with its CG offset) and G1, f1 of the nominal model.
+Linearisation linearise(const AirframeModel& model, const MassProperties& mass,
+                        const MassProperties& nominal, const OperatingPoint& op);
+
+}  // namespace l1andi::airframe

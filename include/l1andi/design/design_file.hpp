@@ -1,0 +1,78 @@
+#pragma once
+// The design file (designs/*.json). One source of truth for its structure: the JSON Schema
+// designs/schema/design.schema.json (draft 7), compiled into the program, checked with valijson;
+// docs/design-file.md is generated from it (`l1andi schema --markdown`, tested to be current).
+// Loading: parse (strict: duplicate keys are errors) → apply `--set` overrides → validate against
+// the schema (errors carry the JSON pointer) → typed read with the remaining semantic checks.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "l1andi/airframe/actuators.hpp"
+#include "l1andi/airframe/rcam.hpp"
+#include "l1andi/airframe/trim.hpp"
+#include "l1andi/core/types.hpp"
+
+namespace l1andi::design {
+
+inline constexpr int kSchemaVersion = 1;
+
+struct FlightCondition {
+  double airspeed_m_s = 0.0;
+  double altitude_m = 0.0;
+  double flight_path_rad = 0.0;
+  airframe::TrimClosing closing = airframe::TrimClosing::wings_level;
+};
+
+struct CgConfig {
+  Vec3 offset_m = Vec3::Zero();
+  std::optional<Vec3> shift_m;
+  Vec3 envelope_min_m = Vec3::Zero(), envelope_max_m = Vec3::Zero();
+};
+
+struct Design {
+  std::string file;
+  int schema_version = kSchemaVersion;
+  std::string description;
+  std::string airframe_model = "rcam";
+  airframe::RcamOptions rcam;
+  double mass_kg = 0.0;
+  std::optional<Mat3> inertia_cg_kg_m2;
+  FlightCondition flight;
+  CgConfig cg;
+  std::string actuator_set = "paper";
+  nlohmann::json document;  ///< the validated document, overrides applied
+};
+
+/// `--set /json/pointer=VALUE`: VALUE is parsed as JSON, falling back to a string.
+struct Override {
+  std::string pointer;
+  nlohmann::json value;
+};
+/// Throws InputError(file "--set", …) for a text without "=" or a malformed pointer.
+Override parse_override(const std::string& text);
+
+/// Reads, overrides, validates and types a design file; every error is an InputError naming the
+/// file and the JSON pointer.
+Design read_design(const std::string& path, const std::vector<Override>& overrides = {});
+
+/// Validates a document against the design schema; throws InputError with the pointer of the
+/// first violation.
+void validate_design_document(const nlohmann::json& doc, const std::string& file);
+
+/// The schema text compiled into the program, and its reference documentation (Markdown).
+const std::string& design_schema_text();
+std::string design_schema_markdown();
+
+/// The airframe, mass properties (with the design's CG offset), actuators and trim request of a
+/// design.
+std::unique_ptr<airframe::AirframeModel> make_airframe(const Design& d);
+airframe::MassProperties mass_properties(const Design& d, const airframe::AirframeModel& model);
+airframe::ActuatorSet actuator_set(const Design& d, int engines);
+airframe::TrimRequest trim_request(const Design& d, const airframe::AirframeModel& model);
+
+}  // namespace l1andi::design

@@ -1,0 +1,66 @@
+#include "l1andi/airframe/linearise.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace l1andi::airframe {
+namespace {
+
+double step_for(double v) { return 1e-6 * std::max(1.0, std::abs(v)); }
+
+Controls with_input(const Controls& u, int k, double delta) {
+  Controls c = u;
+  if (k < 3) {
+    c.surfaces_rad(k) += delta;
+  } else {
+    c.throttles(k - 3) += delta;
+  }
+  return c;
+}
+
+double input_value(const Controls& u, int k) { return k < 3 ? u.surfaces_rad(k) : u.throttles(k - 3); }
+
+}  // namespace
+
+RateDynamics nominal_rate_dynamics(const AirframeModel& model, const MassProperties& nominal,
+                                   const StateVector& x, const Controls& u) {
+  MassProperties m = nominal;
+  m.cg_offset_m.setZero();
+  RateDynamics rd;
+  for (int k = 0; k < 3; ++k) {
+    const double h = step_for(u.surfaces_rad(k));
+    const StateVector xp = plant_derivative(model, m, x, with_input(u, k, h));
+    const StateVector xm = plant_derivative(model, m, x, with_input(u, k, -h));
+    rd.G1.col(k) = (xp.segment<3>(state_index::p) - xm.segment<3>(state_index::p)) / (2 * h);
+  }
+  rd.f1 = plant_derivative(model, m, x, u).segment<3>(state_index::p) - rd.G1 * u.surfaces_rad;
+  return rd;
+}
+
+Linearisation linearise(const AirframeModel& model, const MassProperties& mass,
+                        const MassProperties& nominal, const OperatingPoint& op) {
+  Linearisation L;
+  const int nu = 3 + model.engines();
+  L.A.resize(12, 12);
+  L.B.resize(12, nu);
+  for (int k = 0; k < 12; ++k) {
+    const double h = step_for(op.x(k));
+    StateVector xp = op.x, xm = op.x;
+    xp(k) += h;
+    xm(k) -= h;
+    L.A.col(k) = (plant_derivative(model, mass, xp, op.u) - plant_derivative(model, mass, xm, op.u)) / (2 * h);
+  }
+  for (int k = 0; k < nu; ++k) {
+    const double h = step_for(input_value(op.u, k));
+    L.B.col(k) = (plant_derivative(model, mass, op.x, with_input(op.u, k, h)) -
+                  plant_derivative(model, mass, op.x, with_input(op.u, k, -h))) / (2 * h);
+  }
+  L.A_p = L.A.block<3, 3>(state_index::p, state_index::p);
+  L.B_p = L.B.block<3, 3>(state_index::p, 0);
+  const RateDynamics rd = nominal_rate_dynamics(model, nominal, op.x, op.u);
+  L.G1 = rd.G1;
+  L.f1 = rd.f1;
+  return L;
+}
+
+}  // namespace l1andi::airframe

@@ -1,0 +1,261 @@
+#include "l1andi/design/design_file.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <numbers>
+#include <sstream>
+
+#include <Eigen/Eigenvalues>
+#include <valijson/adapters/nlohmann_json_adapter.hpp>
+#include <valijson/schema.hpp>
+#include <valijson/schema_parser.hpp>
+#include <valijson/validator.hpp>
+
+#include "l1andi/core/error.hpp"
+#include "l1andi/design/design_schema_text.hpp"  // generated: kDesignSchemaJson
+#include "l1andi/design/json_input.hpp"
+
+namespace l1andi::design {
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+const nlohmann::json& schema_json() {
+  static const nlohmann::json j = nlohmann::json::parse(design_schema_text());
+  return j;
+}
+
+// Parsed once (thread-safe static initialisation); valijson::Schema is not copyable.
+const valijson::Schema& compiled_schema() {
+  static const std::unique_ptr<valijson::Schema> schema = [] {
+    auto s = std::make_unique<valijson::Schema>();
+    valijson::SchemaParser parser;
+    valijson::adapters::NlohmannJsonAdapter adapter(schema_json());
+    parser.populateSchema(adapter, *s);
+    return s;
+  }();
+  return *schema;
+}
+
+// The schema node of a property path (tokens of the instance pointer), following "properties",
+// "items" and local "$ref"s; null when the path leaves the schema.
+const nlohmann::json* schema_node(const std::vector<std::string>& tokens) {
+  const nlohmann::json* node = &schema_json();
+  auto resolve = [&](const nlohmann::json* n) {
+    while (n != nullptr && n->contains("$ref")) {
+      const std::string ref = n->at("$ref").get<std::string>();  // "#/definitions/…"
+      n = &schema_json().at(nlohmann::json::json_pointer(ref.substr(1)));
+    }
+    return n;
+  };
+  node = resolve(node);
+  for (const std::string& t : tokens) {
+    if (node == nullptr) return nullptr;
+    if (node->contains("properties") && node->at("properties").contains(t)) {
+      node = resolve(&node->at("properties").at(t));
+    } else if (node->contains("items")) {
+      node = resolve(&node->at("items"));
+    } else {
+      return nullptr;
+    }
+  }
+  return node;
+}
+
+std::string join_pointer(const std::vector<std::string>& tokens) {
+  std::string p;
+  for (const std::string& t : tokens) p += "/" + t;
+  return p;
+}
+
+Vec3 vec3(const nlohmann::json& j) {
+  return Vec3(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>());
+}
+
+}  // namespace
+
+const std::string& design_schema_text() {
+  static const std::string text(kDesignSchemaJson);
+  return text;
+}
+
+void validate_design_document(const nlohmann::json& doc, const std::string& file) {
+  valijson::Validator validator;
+  valijson::ValidationResults results;
+  valijson::adapters::NlohmannJsonAdapter adapter(doc);
+  if (validator.validate(compiled_schema(), adapter, &results)) return;
+  valijson::ValidationResults::Error err;
+  results.popError(err);  // the first error is the most specific one of the first failure
+  std::vector<std::string> tokens;
+  for (const std::string& c : err.context) {
+    if (c.size() >= 2 && c.front() == '[' && c.back() == ']') tokens.push_back(c.substr(1, c.size() - 2));
+  }
+  std::string message = err.description;
+  const std::string unknown = "additionalProperties' constraints: '";
+  if (const auto pos = message.find(unknown); pos != std::string::npos) {
+    const std::string key = message.substr(pos + unknown.size(),
+                                           message.size() - pos - unknown.size() - 2);
+    std::string accepted;
+    if (const nlohmann::json* node = schema_node(tokens); node && node->contains("properties")) {
+      for (const auto& [k, v] : node->at("properties").items()) {
+        accepted += (accepted.empty() ? "" : ", ") + k;
+      }
+    }
+    tokens.push_back(key);
+    message = "unknown key (accepted keys here: " + accepted + ")";
+  } else if (const nlohmann::json* node = schema_node(tokens);
+             node != nullptr && node->contains("description")) {
+    message += " (expected: " + node->at("description").get<std::string>() + ")";
+  }
+  throw InputError(file, tokens.empty() ? "/" : join_pointer(tokens), message);
+}
+
+Override parse_override(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw InputError("--set", "", "expected /json/pointer=VALUE, got '" + text + "'");
+  }
+  Override o;
+  o.pointer = text.substr(0, eq);
+  if (o.pointer.front() != '/') {
+    throw InputError("--set", "", "the pointer must start with '/', got '" + o.pointer + "'");
+  }
+  const std::string value = text.substr(eq + 1);
+  try {
+    o.value = nlohmann::json::parse(value);
+  } catch (const nlohmann::json::exception&) {
+    o.value = value;  // not JSON: a string
+  }
+  return o;
+}
+
+Design read_design(const std::string& path, const std::vector<Override>& overrides) {
+  nlohmann::json doc = read_json_file(path);
+  for (const Override& o : overrides) {
+    try {
+      doc[nlohmann::json::json_pointer(o.pointer)] = o.value;
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(path, o.pointer, std::string("cannot apply --set here: ") + e.what());
+    }
+  }
+  validate_design_document(doc, path);
+
+  Design d;
+  d.file = path;
+  d.document = doc;
+  d.schema_version = doc.at("schema_version").get<int>();
+  d.description = doc.value("description", std::string());
+  const nlohmann::json& af = doc.at("airframe");
+  d.airframe_model = af.at("model").get<std::string>();
+  d.rcam.transfer = af.value("moment_transfer", std::string("consistent")) == "public"
+                        ? airframe::MomentTransfer::public_form
+                        : airframe::MomentTransfer::consistent;
+  d.rcam.a0 = af.value("lift_a0", d.rcam.a0);
+  d.rcam.thrust_per_throttle_N = af.value("thrust_per_throttle_N_per_rad", d.rcam.thrust_per_throttle_N);
+  const nlohmann::json& mass = doc.at("mass");
+  d.mass_kg = mass.at("mass_kg").get<double>();
+  if (mass.contains("inertia_cg_kg_m2")) {
+    Mat3 J;
+    for (int i = 0; i < 3; ++i) J.row(i) = vec3(mass.at("inertia_cg_kg_m2").at(i)).transpose();
+    if ((J - J.transpose()).norm() > 1e-12 * J.norm()) {
+      throw InputError(path, "/mass/inertia_cg_kg_m2", "the inertia tensor must be symmetric");
+    }
+    if (Eigen::SelfAdjointEigenSolver<Mat3>(J).eigenvalues().minCoeff() <= 0.0) {
+      throw InputError(path, "/mass/inertia_cg_kg_m2", "the inertia tensor must be positive definite");
+    }
+    d.inertia_cg_kg_m2 = J;
+  }
+  const nlohmann::json& fc = doc.at("flight_condition");
+  d.flight.airspeed_m_s = fc.at("airspeed_m_s").get<double>();
+  d.flight.altitude_m = fc.at("altitude_m").get<double>();
+  d.flight.flight_path_rad = fc.value("flight_path_deg", 0.0) * kDegToRad;
+  d.flight.closing = fc.value("trim_closing", std::string("wings_level")) == "zero_sideslip"
+                         ? airframe::TrimClosing::zero_sideslip
+                         : airframe::TrimClosing::wings_level;
+  const nlohmann::json& cg = doc.at("cg");
+  d.cg.offset_m = vec3(cg.at("offset_m"));
+  if (cg.contains("shift_m")) d.cg.shift_m = vec3(cg.at("shift_m"));
+  d.cg.envelope_min_m = vec3(cg.at("envelope").at("min_m"));
+  d.cg.envelope_max_m = vec3(cg.at("envelope").at("max_m"));
+  for (int k = 0; k < 3; ++k) {
+    if (d.cg.envelope_min_m(k) > d.cg.envelope_max_m(k)) {
+      throw InputError(path, "/cg/envelope/max_m/" + std::to_string(k),
+                       "the upper corner must be >= the lower corner (" +
+                           std::to_string(d.cg.envelope_min_m(k)) + ")");
+    }
+  }
+  d.actuator_set = doc.at("actuators").at("set").get<std::string>();
+  return d;
+}
+
+std::unique_ptr<airframe::AirframeModel> make_airframe(const Design& d) {
+  return std::make_unique<airframe::RcamModel>(d.rcam);  // the schema admits only "rcam" (v1)
+}
+
+airframe::MassProperties mass_properties(const Design& d, const airframe::AirframeModel& model) {
+  airframe::MassProperties m = model.nominal_mass_properties();
+  const double scale = d.mass_kg / m.mass_kg;  // inertia per unit mass kept (RCAM data form)
+  m.J_cg = d.inertia_cg_kg_m2 ? *d.inertia_cg_kg_m2 : Mat3(m.J_cg * scale);
+  m.mass_kg = d.mass_kg;
+  m.cg_offset_m = d.cg.offset_m;
+  return m;
+}
+
+airframe::ActuatorSet actuator_set(const Design& d, int engines) {
+  return d.actuator_set == "rcam" ? airframe::rcam_actuators(engines)
+                                  : airframe::paper_actuators(engines);
+}
+
+airframe::TrimRequest trim_request(const Design& d, const airframe::AirframeModel& model) {
+  airframe::TrimRequest rq;
+  rq.airspeed_m_s = d.flight.airspeed_m_s;
+  rq.altitude_m = d.flight.altitude_m;
+  rq.flight_path_rad = d.flight.flight_path_rad;
+  rq.closing = d.flight.closing;
+  rq.mass = mass_properties(d, model);
+  return rq;
+}
+
+std::string design_schema_markdown() {
+  std::ostringstream os;
+  const nlohmann::json& s = schema_json();
+  os << "# Design file reference\n\n"
+     << "Generated from `designs/schema/design.schema.json` by `l1andi schema --markdown`; do "
+        "not edit by hand (a test checks that this file is current).\n\n"
+     << s.at("description").get<std::string>() << "\n\n"
+     << "| key | type | required | description |\n|---|---|---|---|\n";
+  std::function<void(const nlohmann::json&, const std::string&)> walk =
+      [&](const nlohmann::json& node, const std::string& prefix) {
+        const nlohmann::json* n = &node;
+        while (n->contains("$ref")) {
+          n = &s.at(nlohmann::json::json_pointer(n->at("$ref").get<std::string>().substr(1)));
+        }
+        if (!n->contains("properties")) return;
+        const nlohmann::json required = n->value("required", nlohmann::json::array());
+        for (const auto& [key, child] : n->at("properties").items()) {
+          const std::string path = prefix + "/" + key;
+          const nlohmann::json* c = &child;
+          std::string type;
+          if (c->contains("$ref")) {
+            type = c->at("$ref").get<std::string>().substr(std::string("#/definitions/").size());
+          } else if (c->contains("enum")) {
+            for (const auto& e : c->at("enum")) type += (type.empty() ? "" : " \\| ") + e.get<std::string>();
+          } else if (c->contains("const")) {
+            type = "const " + c->at("const").dump();
+          } else {
+            type = c->value("type", std::string());
+          }
+          const bool req = std::find(required.begin(), required.end(), key) != required.end();
+          os << "| `" << path << "` | " << type << " | " << (req ? "yes" : "no") << " | "
+             << child.value("description", std::string()) << " |\n";
+          walk(child, path);
+        }
+      };
+  walk(s, "");
+  os << "\nTypes: `vector3` = " << s.at("/definitions/vector3/description"_json_pointer).get<std::string>()
+     << " `matrix3` = " << s.at("/definitions/matrix3/description"_json_pointer).get<std::string>() << "\n";
+  return os.str();
+}
+
+}  // namespace l1andi::design
