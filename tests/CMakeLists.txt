@@ -6,6 +6,7 @@ include(GoogleTest)
 function(l1andi_add_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     L1ANDI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     L1ANDI_CLI_PATH="$<TARGET_FILE:l1andi>"

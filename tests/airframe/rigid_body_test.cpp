@@ -25,9 +25,12 @@
 #include <gtest/gtest.h>
 
 #include "l1andi/core/error.hpp"
+#include "support/testing.hpp"
 
 namespace l1andi::airframe {
 namespace {
+
+using l1andi::testing::expect_error_subject;
 
 namespace si = state_index;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
@@ -127,10 +130,12 @@ Vec6 header_rhs(const StateVector& x, const MassProperties& mp, const ForcesMome
   return b;
 }
 
-// Classical fixed-step RK4. With step h the global error is O(h⁴); for the motions below (rates
-// ≤ 2.5 rad/s, force-law time constants ≥ 0.3 s) and h = 1e-3 s the per-step truncation error is
-// ~(ω h)⁵/120 ≈ 1e-15 relative, so ~1e-12 relative after 10⁴ steps, comparable to the rounding
-// accumulated over the same steps (~√10⁴·ε·|x| to 10⁴·ε·|x|).
+// Classical fixed-step RK4, global error O(h⁴). With h = 1e-3 s and the motions below (rates
+// ≤ 2.5 rad/s, force-law time constants ≥ 0.3 s) the per-step truncation error is ~(ω h)⁵/5! ≲
+// 1e-15 relative, ≲ 1e-11 relative after 10⁴ steps. Measured by step halving (h = 2e-3, 1e-3,
+// 5e-4 s; error ratios ≈ 16 = 2⁴, so truncation, not rounding, dominates): the global error at
+// h = 1e-3 s is ≤ 1e-12 relative for the damped motion of the CG-form test and ≤ 1e-11 relative
+// for the free tumbling body (2-2.5 rad/s) of the conservation test.
 constexpr double kStep_s = 1e-3;
 constexpr int kSteps10s = 10000;
 
@@ -141,17 +146,6 @@ StateVector rk4_step(const Deriv& f, const StateVector& x, double h) {
   const StateVector k3 = f(x + 0.5 * h * k2);
   const StateVector k4 = f(x + h * k3);
   return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-}
-
-// Expects Error with the given subject from `f`.
-template <class F>
-void expect_error_subject(F&& f, const std::string& subject) {
-  try {
-    f();
-    ADD_FAILURE() << "no l1andi::Error thrown (expected subject \"" << subject << "\")";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.subject(), subject) << e.what();
-  }
 }
 
 StateVector random_state(Uniform& rnd) {
@@ -253,11 +247,14 @@ StateVector to_cg_state(const StateVector& x, const Vec3& dr) {
 }
 
 // Both formulations integrated with the same RK4 and step from corresponding initial states,
-// then compared in CG coordinates. The two integrations make different truncation errors
-// (different coordinates), each ~1e-12 relative (see rk4_step); the bound 1e-9 × (component
-// scale) — velocities ~60 m/s, rates ~1 rad/s, positions ~600 m — is the brief's "≈1e-8" level
-// with a margin, while omitting ω̇×Δr, the gravity moment or the Δr×F transfer gives differences of
-// O(0.1…100) (the last check shows the CG shift is far from negligible over this motion).
+// then compared in CG coordinates. Each integration carries its own truncation error (different
+// coordinates), ≤ 1e-12 × (component scale) — velocities ~100 m/s, rates ~1 rad/s, positions
+// ~700 m from the start — see rk4_step; the measured difference is ~1e-14 × scale. The bound
+// 1e-11 × scale (tighter than the brief's ≈1e-8, with a margin of 10 over the truncation
+// estimate) still separates cleanly from a modelling error: omitting ω̇×Δr, the gravity moment
+// or ω×(ω×Δr), solving with J_O instead of J_cg, or integrating the CG's velocity as position
+// gives differences of 1e-4…1 × scale (checked by mutating the implementation), and the last
+// check shows the CG shift is far from negligible over this motion.
 TEST(RigidBody, OffsetBodyFollowsTheCgFormEquations) {
   const MassProperties mp = test_mass(kOffset);
   const Vec3& dr = mp.cg_offset_m;
@@ -294,7 +291,7 @@ TEST(RigidBody, OffsetBodyFollowsTheCgFormEquations) {
   const double pos_scale = (y.segment<3>(si::north) - x0.segment<3>(si::north)).norm();
   for (int i = 0; i < 12; ++i) {
     const double scale = i < 3 ? vel_scale : i < 9 ? rate_scale : pos_scale;
-    EXPECT_NEAR(x_cg(i), y(i), 1e-9 * scale) << state_name(i);
+    EXPECT_NEAR(x_cg(i), y(i), 1e-11 * scale) << state_name(i);
   }
 
   // Power of the test: the same initial O-state with the CG at O ends far from this motion.
@@ -315,11 +312,14 @@ TEST(RigidBody, OffsetBodyFollowsTheCgFormEquations) {
 // --- (c) conservation laws of a free body -------------------------------------------------------
 
 // g = 0, F = 0, M_O = 0, Δr ≠ 0, non-diagonal J_cg, spinning mainly about the axis of largest
-// inertia with a 20° transverse component (a stable, visibly tumbling/nutating motion that keeps
-// |θ| away from 90°). Conserved: the angular momentum about the CG in NED, R_NB J_cg ω; the kinetic
-// energy ½m|v_cg|² + ½ωᵀJ_cgω; the linear momentum m R_NB v_cg (so the CG moves on a straight line
-// at constant speed). Tolerance 1e-10 relative: RK4 drift ~1e-12 (see rk4_step) plus rounding,
-// margin ~10-100; a wrong sign of any coupling term breaks these by O(1e-2…1).
+// inertia with a ~20° transverse component of the angular momentum (|ω| ≈ 2.75 rad/s; a stable,
+// visibly nutating motion — ψ turns ~4 revolutions — that keeps |θ| ≤ 0.69 rad, away from 90°).
+// Conserved: the angular momentum about the CG in NED, R_NB J_cg ω; the kinetic energy
+// ½m|v_cg|² + ½ωᵀJ_cgω; the linear momentum m R_NB v_cg (so the CG moves on a straight line at
+// constant velocity). Tolerance 1e-10 relative: the RK4 global error here is ≤ 1e-11 relative
+// (rk4_step; measured drifts: H 2e-12, P 1e-11, T 7e-14, CG line 5e-12), a margin of ≥ 10, while
+// a wrong sign or a missing coupling term breaks at least one of them by 1e-3…1 relative
+// (checked by mutating the implementation).
 TEST(RigidBody, TorqueFreeOffsetBodyConservesMomentumAndEnergy) {
   const MassProperties mp = test_mass(kOffset);
   const Vec3& dr = mp.cg_offset_m;

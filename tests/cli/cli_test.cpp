@@ -18,6 +18,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "support/temp_dir.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -46,27 +48,8 @@ std::size_t count_lines(const std::string& s) {
 }
 
 // Each test gets its own folder under the system temporary directory, removed afterwards.
-class Cli : public ::testing::Test {
+class Cli : public l1andi::testing::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string(info->test_suite_name()) + "_" + info->name();
-    for (char& c : name)
-      if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-    dir_ = fs::temp_directory_path() / ("l1andi_cli_test_" + std::to_string(::getpid()) + "_" + name);
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-
-  std::string write(const std::string& name, const std::string& text) const {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
   std::string write_json(const std::string& name, const json& doc) const {
     return write(name, doc.dump(2));
   }
@@ -86,7 +69,6 @@ class Cli : public ::testing::Test {
     return r;
   }
 
-  fs::path dir_;
 };
 
 // The contract for bad input: exit 2, nothing on stdout, exactly one line on stderr that names

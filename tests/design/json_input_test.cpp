@@ -14,6 +14,7 @@
 
 #include "l1andi/core/error.hpp"
 #include "l1andi/design/lti_files.hpp"
+#include "support/temp_dir.hpp"
 
 namespace l1andi::design {
 namespace {
@@ -22,26 +23,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 // Each test gets its own folder under the system temporary directory, removed afterwards.
-class JsonFiles : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("l1andi_json_input_test_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string write(const std::string& name, const std::string& text) const {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
-  fs::path dir_;
-};
+class JsonFiles : public l1andi::testing::TempDirTest {};
 
 // Runs f, expects InputError, returns it for further checks.
 template <class F>

@@ -18,9 +18,13 @@
 
 #include "l1andi/core/error.hpp"
 #include "l1andi/lti/l1_norm.hpp"
+#include "support/testing.hpp"
 
 namespace l1andi::lti {
 namespace {
+
+using l1andi::testing::expect_error_subject;
+using l1andi::testing::second_order;
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -28,25 +32,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 StateSpace first_order(double a, double b = 1.0, double c = 1.0) {
   return StateSpace(Eigen::MatrixXd::Constant(1, 1, -a), Eigen::MatrixXd::Constant(1, 1, b),
                     Eigen::MatrixXd::Constant(1, 1, c));
-}
-
-// ωn²/(s² + 2ζωn s + ωn²) in companion form.
-StateSpace second_order(double zeta, double wn) {
-  Eigen::MatrixXd A(2, 2), B(2, 1), C(1, 2);
-  A << 0.0, 1.0, -wn * wn, -2.0 * zeta * wn;
-  B << 0.0, wn * wn;
-  C << 1.0, 0.0;
-  return StateSpace(A, B, C);
-}
-
-template <class F>
-void expect_error_subject(F&& f, const std::string& subject) {
-  try {
-    f();
-    ADD_FAILURE() << "no l1andi::Error thrown (expected subject \"" << subject << "\")";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.subject(), subject) << e.what();
-  }
 }
 
 // ---- H∞ closed forms ------------------------------------------------------------------------

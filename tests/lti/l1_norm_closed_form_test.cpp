@@ -6,17 +6,12 @@
 
 #include "l1andi/core/error.hpp"
 #include "l1andi/lti/l1_norm.hpp"
+#include "support/testing.hpp"
 
 namespace l1andi::lti {
 namespace {
 
-StateSpace second_order(double zeta, double wn) {
-  Eigen::MatrixXd A(2, 2), B(2, 1), C(1, 2);
-  A << 0, 1, -wn * wn, -2 * zeta * wn;
-  B << 0, wn * wn;
-  C << 1, 0;
-  return StateSpace(A, B, C);
-}
+using l1andi::testing::second_order;
 
 // ‖ωn²/(s² + 2ζωn s + ωn²)‖_L1 = coth(πζ/(2√(1−ζ²))) for 0 < ζ < 1, and 1 for ζ ≥ 1.
 double second_order_norm(double zeta) {

@@ -16,9 +16,12 @@
 
 #include "l1andi/core/error.hpp"
 #include "l1andi/lti/l1_norm.hpp"
+#include "support/testing.hpp"
 
 namespace l1andi::lti {
 namespace {
+
+using l1andi::testing::second_order;
 
 constexpr double kPairTol = 2e-9;  // two solver results of the same value (see above)
 
@@ -37,15 +40,6 @@ StateSpace mimo_system() {
   C << 1.0, 0.0, 0.5, 0.0,  //
       0.0, -1.0, 0.0, 2.0,  //
       0.3, 0.3, -0.3, 1.0;
-  return StateSpace(A, B, C);
-}
-
-// ωn²/(s² + 2ζωn s + ωn²) in companion form.
-StateSpace second_order(double zeta, double wn) {
-  Eigen::MatrixXd A(2, 2), B(2, 1), C(1, 2);
-  A << 0.0, 1.0, -wn * wn, -2.0 * zeta * wn;
-  B << 0.0, wn * wn;
-  C << 1.0, 0.0;
   return StateSpace(A, B, C);
 }
 

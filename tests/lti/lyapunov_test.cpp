@@ -17,9 +17,12 @@
 #include <gtest/gtest.h>
 
 #include "l1andi/core/error.hpp"
+#include "support/testing.hpp"
 
 namespace l1andi::lti {
 namespace {
+
+using l1andi::testing::expect_error_subject;
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
@@ -92,16 +95,6 @@ Eigen::MatrixXd kronecker_operator(const Eigen::MatrixXd& A) {
     }
   }
   return K;
-}
-
-template <class F>
-void expect_error_subject(F&& f, const std::string& subject) {
-  try {
-    f();
-    ADD_FAILURE() << "no l1andi::Error thrown (expected subject \"" << subject << "\")";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.subject(), subject) << e.what();
-  }
 }
 
 // ---- (a), (b) Closed forms ----------------------------------------------------------------

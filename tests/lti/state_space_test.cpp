@@ -11,9 +11,12 @@
 #include <gtest/gtest.h>
 
 #include "l1andi/core/error.hpp"
+#include "support/testing.hpp"
 
 namespace l1andi::lti {
 namespace {
+
+using l1andi::testing::expect_error_subject;
 
 using cd = std::complex<double>;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
@@ -24,17 +27,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // (away from the poles of the test systems, which are all at Re s ≤ −0.5 with |Im s| ≤ 3).
 const std::vector<cd> kPoints{cd(0.0, 0.0), cd(0.0, 0.7), cd(0.0, 25.0), cd(0.3, 1.0),
                               cd(2.0, -3.0), cd(-0.2, 4.0)};
-
-// Expects Error with the given subject from `f`.
-template <class F>
-void expect_error_subject(F&& f, const std::string& subject) {
-  try {
-    f();
-    ADD_FAILURE() << "no l1andi::Error thrown (expected subject \"" << subject << "\")";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.subject(), subject) << e.what();
-  }
-}
 
 // The parts below have modest sizes (n ≤ 3) and poles at distance ≥ 0.5 from every point of
 // kPoints, so κ(sI − A) is O(10) and each evaluation (PartialPivLU, backward stable) carries a
