@@ -223,7 +223,6 @@ CubicOnInterval analyse_cubic(double c0, double c1, double c2, double c3, double
 struct Interval {
   double lower = 0.0, upper = 0.0;
   long leaves = 0, uncertified = 0;
-  bool easy = false;  // certified with room to double the step (set at the root)
   bool truncated = false;
 };
 
@@ -286,7 +285,6 @@ Interval refine(Problem& pb, Eigen::Index i, const Eigen::VectorXd& xa, int leve
   r.leaves = 1;
   if (!cubic.has_root && cubic.min_abs > sup_rem) {
     r.lower = r.upper = abs_int;
-    r.easy = cubic.min_abs > 16.0 * sup_rem;  // would still certify at twice the step
     return r;
   }
   const double int_rem = ja.kappa * dt4 * dt / 720.0;
@@ -298,10 +296,7 @@ Interval refine(Problem& pb, Eigen::Index i, const Eigen::VectorXd& xa, int leve
   }
   r.lower = std::min(r.upper, r.lower);
   r.uncertified = r.upper > r.lower ? 1 : 0;  // equal: h ≡ 0 here (structural zero)
-  if (r.upper - r.lower <= budget) {
-    r.easy = r.upper - r.lower <= budget / 32.0;  // Δ⁵ scaling: doubling costs 32×
-    return r;
-  }
+  if (r.upper - r.lower <= budget) return r;
   if (depth >= kMaxDepth || level <= Ladder::kMinLevel) {
     r.truncated = true;
     return r;
@@ -366,7 +361,6 @@ PassResult run_pass(Problem& pb, const Eigen::MatrixXd& B, const Eigen::MatrixXd
     D1.noalias() = pb.CA * X1;
     A4X.noalias() = pb.A4 * X;
     for (Eigen::Index j = 0; j < m; ++j) kappa_x(j) = pb.p_norm(A4X.col(j));
-    bool all_easy = true;
     long most_leaves = 1;
     for (Eigen::Index j = 0; j < m; ++j) {
       const Eigen::VectorXd xj = X.col(j);
@@ -383,7 +377,6 @@ PassResult run_pass(Problem& pb, const Eigen::MatrixXd& B, const Eigen::MatrixXd
         out.leaves += r.leaves - 1;
         out.uncertified += r.uncertified;
         out.truncated = out.truncated || r.truncated;
-        all_easy = all_easy && r.easy && r.leaves == 1;
         most_leaves = std::max(most_leaves, r.leaves);
       }
     }
@@ -419,11 +412,11 @@ PassResult run_pass(Problem& pb, const Eigen::MatrixXd& B, const Eigen::MatrixXd
           (static_cast<double>(n) + 16.0) * (pb.CAinv.cwiseAbs() * X.cwiseAbs());
       break;
     }
-    // Step control: double when every entry was certified with room, halve when bisection was
-    // heavy (zero crossings closer than the step).
+    // Step control: double when every entry was settled without bisection, halve when
+    // bisection was heavy (zero crossings closer than the step).
     if (most_leaves > 8 && level > Ladder::kMinLevel + 8) {
       --level;
-    } else if ((all_easy || most_leaves == 1) && level < Ladder::kMaxLevel) {
+    } else if (most_leaves == 1 && level < Ladder::kMaxLevel) {
       ++level;
     }
   }

@@ -5,9 +5,9 @@
 // validation.
 //
 // The reference equations below are written independently of the implementation: scalar
-// Stevens & Lewis forms ("Aircraft Control and Simulation", 3rd ed., eqs (1.7-18)/(1.7-19)
-// style: force equations, moment equations, kinematic and navigation equations) and a
-// general-purpose 6×6 factorisation, never the block elimination the implementation uses.
+// flat-Earth 6-DOF equations in the form of Stevens, Lewis & Johnson, "Aircraft Control and
+// Simulation" (force, moment, kinematic and navigation equations about the CG), and a
+// general-purpose 6×6 LU factorisation, never the block elimination the implementation uses.
 #include "l1andi/airframe/rigid_body.hpp"
 
 #include <algorithm>
@@ -57,7 +57,7 @@ class Uniform {
   std::mt19937 gen_;
 };
 
-// Transport-aircraft-like mass properties with all three products of inertia non-zero, so no
+// Light-aircraft-like mass properties with all three products of inertia non-zero, so no
 // body axis is principal (values in kg and kg m²; J_cg is SPD: diagonally dominant).
 MassProperties test_mass(const Vec3& cg_offset_m) {
   MassProperties mp;
@@ -165,7 +165,7 @@ StateVector random_state(Uniform& rnd) {
 
 // With the CG at O the model is the textbook 6-DOF. Tolerance: each reference component is a
 // sum of a few products of magnitude ≤ `scale` (below); both codes round each product and sum to
-// within ~10ε·scale, and the 3×3 solves (κ(J_cg) ≈ 2.8) add ~κ·ε. 1e-12·scale leaves a margin of
+// within ~10ε·scale, and the 3×3 solves (κ(J_cg) ≈ 2.7) add ~κ·ε. 1e-12·scale leaves a margin of
 // ~100 over that, while a wrong sign or a missing term is an O(1) relative error.
 TEST(RigidBody, ZeroOffsetReducesToTextbookSixDof) {
   Uniform rnd(20240611u);
@@ -195,10 +195,11 @@ TEST(RigidBody, ZeroOffsetReducesToTextbookSixDof) {
 // --- the header's 6×6 system -----------------------------------------------------------------
 
 // The returned (v̇, ω̇) solves the header's 6×6 system: compared with a general 6×6 LU solve
-// (PartialPivLU, not the Schur elimination) and by its residual. The mass matrix has
-// κ ≈ 1e3–1e4 here (m = 1200 kg against J ~ 1e3 kg m² with a 0.5 m offset); both solves are
-// backward stable, so the forward difference is ≤ ~κ·ε ≈ 1e-12 relative and the residual is
-// ≤ ~10 ε ‖A‖‖x‖; the bounds 1e-10 and 100 ε give margins of ≥ 10.
+// (PartialPivLU, not the Schur elimination) and by its residual. The mass matrix has κ ≈ 4.6
+// here (eigenvalues 950…4300: m = 1200 kg against J ~ 1e3…4e3 kg m² with a 0.5 m offset); both
+// solves are backward stable, so the forward difference is ≲ 10·κ·ε ≈ 1e-14 relative and the
+// residual ≲ 10 ε (‖A‖‖x‖ + ‖b‖); the bounds 1e-13 and 100 ε leave margins of ≥ 10 (measured:
+// 2e-16 and 0.2 ε), while any error in a coupling term is an O(1e-3…1) relative difference.
 TEST(RigidBody, DerivativeSolvesTheCoupledSixBySixSystem) {
   Uniform rnd(7u);
   const MassProperties mp = test_mass(kOffset);
@@ -212,7 +213,7 @@ TEST(RigidBody, DerivativeSolvesTheCoupledSixBySixSystem) {
     const Vec6 got = xd.head<6>();
     const Vec6 b = header_rhs(x, mp, fm, kG);
     const Vec6 ref = Eigen::PartialPivLU<Mat6>(A).solve(b);
-    EXPECT_LE((got - ref).norm(), 1e-10 * ref.norm()) << "sample " << k;
+    EXPECT_LE((got - ref).norm(), 1e-13 * ref.norm()) << "sample " << k;
     EXPECT_LE((A * got - b).norm(), 100.0 * kEps * (A.norm() * got.norm() + b.norm()))
         << "sample " << k;
   }

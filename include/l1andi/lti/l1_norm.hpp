@@ -8,24 +8,27 @@
 //    Φ(Δ) = e^{AΔ}, and ∫ h over the step is computed exactly as c_i Ψ(Δ) x_j with
 //    Ψ(Δ) = ∫₀^Δ e^{Aτ} dτ, and ∫ h² as x_jᵀ W_i(Δ) x_j with W_i(Δ) = ∫₀^Δ e^{Aᵀτ} c_iᵀ c_i e^{Aτ} dτ.
 //    (Φ, Ψ, W) come from a Taylor series at ‖AΔ‖ ≤ ½ and exact doubling formulas above it
-//    (scaling and squaring), for a ladder of step lengths Δ_ℓ = Δ₀ 2^ℓ.
-//  * Sign-aware quadrature with two-sided bounds on every interval I = [a, a+Δ]:
-//      lower: |∫_I h| (exact) and ∫|ℓ| − M₂Δ³/12,
-//      upper: ∫|ℓ| + M₂Δ³/12 and the Cauchy–Schwarz bound √(Δ ∫_I h²),
-//    where ℓ interpolates h linearly between the end points and M₂ ≥ sup_I |h''|. If h has the
-//    same sign at both ends and min(|h(a)|, |h(a+Δ)|) > M₂Δ²/8, h cannot vanish on I and
-//    ∫_I |h| = |∫_I h| exactly. Intervals that may contain a zero crossing are bisected until
-//    their bounds meet the local budget.
-//  * M₂ comes from a Lyapunov certificate: with AᵀP + PA = −I (checked), ‖e^{As}y‖_P ≤ ‖y‖_P for
-//    s ≥ 0, so |h''(a+s)| = |c A² e^{As} x(a)| ≤ ‖c‖_{P⁻¹} ‖A² x(a)‖_P.
+//    (scaling and squaring, Φ and Ψ in extended precision), for step lengths Δ_ℓ = Δ₀ 2^ℓ.
+//  * Sign-aware quadrature with two-sided bounds on every interval I = [a, a+Δ]: with p the
+//    cubic Hermite interpolant of (h, h') at both ends and κ ≥ sup_I |h⁗|,
+//      lower: |∫_I h| (exact) and ∫|p| − κΔ⁵/720,
+//      upper: ∫|p| + κΔ⁵/720 and the Cauchy–Schwarz bound √(Δ ∫_I h²).
+//    If p has no root on I and min|p| > κΔ⁴/384 (the interpolation error bound), h cannot vanish
+//    on I and ∫_I |h| = |∫_I h| exactly. Intervals that may contain a zero crossing are bisected
+//    until their bounds meet the local budget.
+//  * κ comes from a Lyapunov certificate: with AᵀP + PA = −I (checked), ‖e^{As}y‖_P ≤ ‖y‖_P for
+//    s ≥ 0, so |h⁗(a+s)| = |c A⁴ e^{As} x(a)| ≤ ‖c‖_{P⁻¹} ‖A⁴ x(a)‖_P.
 //  * Rigorous tail: for 0 < β < −max Re λ(A), Cauchy–Schwarz with weight e^{−β t} gives
 //      ∫_T^∞ |h| ≤ √( x(T)ᵀ W_β x(T) / (2β) ),  (A+βI)ᵀ W_β + W_β (A+βI) = −cᵀc,
-//    and the march stops when the tails are below their share of the tolerance.
+//    and ∫_T^∞ |h| ≥ |c A⁻¹ x(T)|; the march stops when the tails are below their share of the
+//    tolerance.
+//  * B and C are first scaled by powers of two to unit size (exact), so that squared quantities
+//    neither underflow nor overflow.
 // The enclosure lower ≤ ‖H‖_L1 ≤ upper is rigorous in exact arithmetic. Floating-point rounding is
-// covered by an a-priori allowance on both ends: each step's propagation error u‖|Φ||x|‖₂,
-// u = (n + 16)ε, times the sensitivity √(λmax(W_β)/(2β)) of the remaining integral to a state
-// perturbation, plus u times each interval's value. It is a first-order rounding model, not
-// interval arithmetic (see README, "Numerics").
+// covered by an a-priori first-order allowance on both ends: each step perturbs x componentwise
+// by u|Φ||x| (u = (n + 16 + 4ℓ)ε), whose effect on the remaining integral is bounded by the tail
+// bounds of the unit vectors, and each exact integral carries u|CΨ||x|. It is a rounding model,
+// not interval arithmetic (see README, "Numerics").
 
 #include <Eigen/Core>
 
