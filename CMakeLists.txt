@@ -83,7 +83,7 @@ target_link_libraries(l1andi_design PUBLIC l1andi_analysis l1andi_airframe nlohm
 # The `report` layer: JSON results and atomic output files. Only it writes documents.
 add_library(l1andi_report
   src/report/json_results.cpp)
-target_link_libraries(l1andi_report PUBLIC l1andi_analysis nlohmann_json::nlohmann_json)
+target_link_libraries(l1andi_report PUBLIC l1andi_analysis l1andi_airframe nlohmann_json::nlohmann_json)
 
 add_executable(l1andi
   src/cli/main.cpp)

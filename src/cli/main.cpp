@@ -3,13 +3,19 @@
 // stdout). CLI11's own codes (100-127) are mapped onto this scheme.
 
 #include <iostream>
+#include <optional>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "l1andi/analysis/l1_design.hpp"
 #include "l1andi/core/error.hpp"
 #include "l1andi/core/version.hpp"
+#include "l1andi/airframe/linearise.hpp"
+#include "l1andi/airframe/trim.hpp"
+#include "l1andi/design/design_file.hpp"
 #include "l1andi/design/json_input.hpp"
 #include "l1andi/design/lti_files.hpp"
 #include "l1andi/lti/hinf_norm.hpp"
@@ -93,6 +99,74 @@ int run_bounds(const CommonOptions& o) {
   return kExitOk;
 }
 
+struct TrimOptions {
+  std::string design;
+  std::string output;
+  std::vector<std::string> sets;
+  std::optional<double> airspeed_m_s, altitude_m, mass_kg, gamma_deg;
+  std::string cg;  // "DX,DY,DZ"
+  std::string solver = "newton";
+};
+
+// Turns the convenience flags into --set overrides, so that the schema checks them like any
+// design value (and names the design key in its message).
+std::vector<l1andi::design::Override> overrides_of(const TrimOptions& o) {
+  using l1andi::design::Override;
+  std::vector<Override> out;
+  for (const std::string& s : o.sets) out.push_back(l1andi::design::parse_override(s));
+  if (o.airspeed_m_s) out.push_back({"/flight_condition/airspeed_m_s", *o.airspeed_m_s});
+  if (o.altitude_m) out.push_back({"/flight_condition/altitude_m", *o.altitude_m});
+  if (o.gamma_deg) out.push_back({"/flight_condition/flight_path_deg", *o.gamma_deg});
+  if (o.mass_kg) out.push_back({"/mass/mass_kg", *o.mass_kg});
+  if (!o.cg.empty()) {
+    nlohmann::json v = nlohmann::json::array();
+    std::stringstream ss(o.cg);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      try {
+        std::size_t used = 0;
+        v.push_back(std::stod(item, &used));
+        if (used != item.size()) throw std::invalid_argument(item);
+      } catch (const std::exception&) {
+        throw l1andi::design::InputError("--cg", "", "expected three numbers DX,DY,DZ in m, got '" + o.cg + "'");
+      }
+    }
+    if (v.size() != 3) {
+      throw l1andi::design::InputError("--cg", "", "expected three numbers DX,DY,DZ in m, got '" + o.cg + "'");
+    }
+    out.push_back({"/cg/offset_m", v});
+  }
+  return out;
+}
+
+int run_trim(const TrimOptions& o) {
+  using namespace l1andi;
+  const design::Design d = design::read_design(o.design, overrides_of(o));
+  const auto model = design::make_airframe(d);
+  const airframe::TrimRequest rq = design::trim_request(d, *model);
+  const airframe::ActuatorSet actuators = design::actuator_set(d, model->engines());
+  // RCAM: CL_max of the cubic post-stall lift curve at α = 18.0° (airframes.md §1.5).
+  const airframe::TrimLimits limits = airframe::TrimLimits::from(actuators, 18.0 * 3.14159265358979323846 / 180.0);
+  const airframe::TrimResult r = airframe::trim(
+      *model, rq, limits, o.solver == "ipopt" ? airframe::TrimSolver::ipopt : airframe::TrimSolver::newton);
+  std::optional<airframe::Linearisation> lin;
+  if (r.status == airframe::TrimStatus::converged || r.status == airframe::TrimStatus::converged_inaccurate) {
+    airframe::MassProperties nominal = design::mass_properties(d, *model);
+    nominal.cg_offset_m.setZero();
+    lin = airframe::linearise(*model, rq.mass, nominal, r.point);
+  }
+  nlohmann::json j = report::trim_json(*model, rq, r, lin ? &*lin : nullptr);
+  j["design"] = o.design;
+  j["actuator_set"] = actuators.name;
+  const std::string text = j.dump(2) + "\n";
+  if (o.output.empty()) {
+    std::cout << text;
+  } else {
+    report::write_file_atomically(o.output, text);
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -114,6 +188,28 @@ int main(int argc, char** argv) {
       "A_m, G, K_D, lambda_min, Gamma, Q, theta_b, sigma_b, d_theta, d_sigma.");
   add_common(bounds, bo, "JSON file with the raw design quantities");
 
+  TrimOptions to;
+  CLI::App* trim = app.add_subcommand(
+      "trim",
+      "Trim the design's airframe (straight flight at the design's airspeed, altitude, mass and "
+      "CG offset), then linearise: prints status, residual, angles, surfaces, throttles, the "
+      "state, A, B, A_p, B_p and G1 of eq (67).");
+  trim->add_option("DESIGN", to.design, "design file (designs/*.json)")->required();
+  trim->add_option("--airspeed", to.airspeed_m_s, "true airspeed, m/s (overrides /flight_condition/airspeed_m_s)");
+  trim->add_option("--altitude", to.altitude_m, "altitude, m (overrides /flight_condition/altitude_m)");
+  trim->add_option("--mass", to.mass_kg, "mass, kg (overrides /mass/mass_kg)");
+  trim->add_option("--cg", to.cg, "CG offset DX,DY,DZ in m, body axes (overrides /cg/offset_m)");
+  trim->add_option("--gamma", to.gamma_deg, "flight-path angle, deg (overrides /flight_condition/flight_path_deg)");
+  trim->add_option("--set", to.sets, "override any design value: /json/pointer=VALUE (VALUE as JSON, else a string); repeatable");
+  trim->add_option("--solver", to.solver, "newton (default, thread-safe) or ipopt")
+      ->check(CLI::IsMember({"newton", "ipopt"}));
+  trim->add_option("-o,--output", to.output, "write the JSON result to this file (atomically) instead of stdout");
+
+  bool markdown = false;
+  CLI::App* schema = app.add_subcommand(
+      "schema", "Print the design-file JSON Schema (draft 7), or its reference documentation.");
+  schema->add_flag("--markdown", markdown, "print the reference documentation (docs/design-file.md) instead");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -130,6 +226,12 @@ int main(int argc, char** argv) {
   try {
     if (l1->parsed()) return run_l1norm(l1o);
     if (bounds->parsed()) return run_bounds(bo);
+    if (trim->parsed()) return run_trim(to);
+    if (schema->parsed()) {
+      std::cout << (markdown ? l1andi::design::design_schema_markdown()
+                             : l1andi::design::design_schema_text());
+      return kExitOk;
+    }
   } catch (const l1andi::design::InputError& e) {
     std::cerr << e.what() << "\n";
     return kExitBadInput;

@@ -112,6 +112,65 @@ nlohmann::json l1_design_json(const analysis::L1DesignAnalysis& a, double relati
   return j;
 }
 
+nlohmann::json trim_json(const airframe::AirframeModel& model, const airframe::TrimRequest& rq,
+                         const airframe::TrimResult& r, const airframe::Linearisation* lin) {
+  constexpr double deg = 180.0 / 3.14159265358979323846;
+  nlohmann::json j;
+  j["status"] = airframe::to_string(r.status);
+  j["residual_norm"] = r.residual_norm;
+  if (!r.binding_limit.empty()) j["binding_limit"] = r.binding_limit;
+  if (!r.message.empty()) j["message"] = r.message;
+  j["solver"] = airframe::to_string(r.solver);
+  j["closing"] = airframe::to_string(r.closing);
+  j["iterations"] = r.iterations;
+  j["time_s"] = r.time_s;
+  j["airframe"] = model.name();
+  j["airspeed_m_s"] = rq.airspeed_m_s;
+  j["altitude_m"] = rq.altitude_m;
+  j["flight_path_deg"] = rq.flight_path_rad * deg;
+  j["mass_kg"] = rq.mass.mass_kg;
+  j["cg_offset_m"] = to_json(Eigen::VectorXd(rq.mass.cg_offset_m));
+  j["alpha_deg"] = r.unknowns(0) * deg;
+  j["beta_deg"] = r.unknowns(1) * deg;
+  j["phi_deg"] = r.unknowns(2) * deg;
+  j["theta_deg"] = r.unknowns(3) * deg;
+  j["aileron_deg"] = r.unknowns(4) * deg;
+  j["elevator_deg"] = r.unknowns(5) * deg;  // RCAM: the all-moving tailplane
+  j["rudder_deg"] = r.unknowns(6) * deg;
+  j["throttle"] = to_json(Eigen::VectorXd(r.point.u.throttles));
+  j["throttle_unit"] = model.throttle_unit();
+  nlohmann::json names = nlohmann::json::array();
+  for (int e = 1; e <= model.engines(); ++e) names.push_back("throttle_" + std::to_string(e));
+  j["throttle_names"] = names;
+  nlohmann::json state;
+  for (int k = 0; k < 12; ++k) state[airframe::state_name(k)] = r.point.x(k);
+  j["state"] = state;
+  static const char* kResidualNames[8] = {
+      "u_dot_m_s2", "v_dot_m_s2", "w_dot_m_s2", "p_dot_rad_s2", "q_dot_rad_s2", "r_dot_rad_s2",
+      "climb_rate_error_m_s", "closing_condition_rad"};
+  nlohmann::json res;
+  for (int k = 0; k < 8; ++k) res[kResidualNames[k]] = r.residual(k);
+  j["residual"] = res;
+  j["air"] = {{"density_kg_m3", r.point.air.density_kg_m3},
+              {"temperature_K", r.point.air.temperature_K},
+              {"pressure_Pa", r.point.air.pressure_Pa},
+              {"speed_of_sound_m_s", r.point.air.speed_of_sound_m_s}};
+  if (lin != nullptr) {
+    j["A"] = to_json(lin->A);
+    j["B"] = to_json(lin->B);
+    j["A_p"] = to_json(Eigen::MatrixXd(lin->A_p));
+    j["B_p"] = to_json(Eigen::MatrixXd(lin->B_p));
+    j["G1"] = to_json(Eigen::MatrixXd(lin->G1));
+    j["f1"] = to_json(Eigen::VectorXd(lin->f1));
+    nlohmann::json inputs = {"aileron_rad", "elevator_rad", "rudder_rad"};
+    for (int e = 1; e <= model.engines(); ++e) {
+      inputs.push_back("throttle_" + std::to_string(e) + "_" + model.throttle_unit());
+    }
+    j["B_inputs"] = inputs;
+  }
+  return j;
+}
+
 void write_file_atomically(const std::string& path, const std::string& text) {
   namespace fs = std::filesystem;
   const fs::path target(path);

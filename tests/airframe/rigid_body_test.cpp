@@ -131,11 +131,11 @@ Vec6 header_rhs(const StateVector& x, const MassProperties& mp, const ForcesMome
 }
 
 // Classical fixed-step RK4, global error O(h⁴). With h = 1e-3 s and the motions below (rates
-// ≤ 2.5 rad/s, force-law time constants ≥ 0.3 s) the per-step truncation error is ~(ω h)⁵/5! ≲
+// ≤ 3 rad/s, force-law time constants ≥ 0.3 s) the per-step truncation error is ~(ω h)⁵/5! ≲
 // 1e-15 relative, ≲ 1e-11 relative after 10⁴ steps. Measured by step halving (h = 2e-3, 1e-3,
 // 5e-4 s; error ratios ≈ 16 = 2⁴, so truncation, not rounding, dominates): the global error at
 // h = 1e-3 s is ≤ 1e-12 relative for the damped motion of the CG-form test and ≤ 1e-11 relative
-// for the free tumbling body (2-2.5 rad/s) of the conservation test.
+// for the free tumbling body (|ω| ≈ 2.75 rad/s) of the conservation test.
 constexpr double kStep_s = 1e-3;
 constexpr int kSteps10s = 10000;
 

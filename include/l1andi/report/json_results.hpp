@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "l1andi/airframe/linearise.hpp"
+#include "l1andi/airframe/trim.hpp"
 #include "l1andi/analysis/l1_design.hpp"
 #include "l1andi/lti/hinf_norm.hpp"
 #include "l1andi/lti/l1_norm.hpp"
@@ -21,6 +23,11 @@ nlohmann::json l1_norm_json(const lti::StateSpace& sys, const lti::L1NormResult&
 
 /// The `l1andi bounds` object (see README).
 nlohmann::json l1_design_json(const analysis::L1DesignAnalysis& a, double relative_tolerance);
+
+/// The `l1andi trim` object: status, residual_norm, angles and surfaces in deg, throttles,
+/// the named state, the trim residual by equation, and the linearisation (A, B, A_p, B_p, G1, f1).
+nlohmann::json trim_json(const airframe::AirframeModel& model, const airframe::TrimRequest& rq,
+                         const airframe::TrimResult& r, const airframe::Linearisation* lin);
 
 /// Writes `text` to `path` through a temporary file in the same folder, renamed when complete,
 /// so that a reader never sees a half-written file. Throws l1andi::Error("output", …) on failure.
