@@ -4,3 +4,6 @@ target_link_libraries(l1andi_bench PRIVATE l1andi_analysis benchmark::benchmark
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(l1andi_bench PRIVATE L1ANDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(l1andi_bench PRIVATE ${L1ANDI_JSON_WARNING_FIXES})
+
+add_executable(l1andi_airframe_bench airframe_bench.cpp)
+target_link_libraries(l1andi_airframe_bench PRIVATE l1andi_airframe benchmark::benchmark)
