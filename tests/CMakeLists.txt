@@ -33,6 +33,7 @@ l1andi_add_test(airframe_tests
   airframe/atmosphere_test.cpp
   airframe/rcam_test.cpp
   airframe/rigid_body_test.cpp
+  airframe/actuators_test.cpp
   airframe/trim_test.cpp
   airframe/linearise_test.cpp)
 target_link_libraries(airframe_tests PRIVATE l1andi_airframe)

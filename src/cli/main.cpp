@@ -157,7 +157,7 @@ int run_trim(const TrimOptions& o) {
   }
   nlohmann::json j = report::trim_json(*model, rq, r, lin ? &*lin : nullptr);
   j["design"] = o.design;
-  j["actuator_set"] = actuators.name;
+  j["actuators"] = report::actuators_json(actuators);
   const std::string text = j.dump(2) + "\n";
   if (o.output.empty()) {
     std::cout << text;

@@ -171,6 +171,23 @@ nlohmann::json trim_json(const airframe::AirframeModel& model, const airframe::T
   return j;
 }
 
+nlohmann::json actuators_json(const airframe::ActuatorSet& set) {
+  constexpr double deg = 180.0 / 3.14159265358979323846;
+  nlohmann::json channels = nlohmann::json::array();
+  for (const airframe::ActuatorChannel& c : set.channels) {
+    const bool throttle = c.name.rfind("throttle", 0) == 0;
+    const double scale = throttle ? 1.0 : deg;
+    const std::string unit = throttle ? "" : "_deg";
+    channels.push_back({{"name", c.name},
+                        {"bandwidth_rad_s", c.bandwidth_rad_s},
+                        {"min" + unit, c.min * scale},
+                        {"max" + unit, c.max * scale},
+                        {throttle ? std::string("rate_limit_per_s") : std::string("rate_limit_deg_s"), c.rate_limit * scale},
+                        {"confirmed", c.confirmed}});
+  }
+  return {{"set", set.name}, {"channels", channels}};
+}
+
 void write_file_atomically(const std::string& path, const std::string& text) {
   namespace fs = std::filesystem;
   const fs::path target(path);

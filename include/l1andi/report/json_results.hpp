@@ -29,6 +29,10 @@ nlohmann::json l1_design_json(const analysis::L1DesignAnalysis& a, double relati
 nlohmann::json trim_json(const airframe::AirframeModel& model, const airframe::TrimRequest& rq,
                          const airframe::TrimResult& r, const airframe::Linearisation* lin);
 
+/// An actuator set, limits in deg and deg/s (throttles in their unit), with the `confirmed` flag
+/// of each channel (false where the data sheet marks the value unverified).
+nlohmann::json actuators_json(const airframe::ActuatorSet& set);
+
 /// Writes `text` to `path` through a temporary file in the same folder, renamed when complete,
 /// so that a reader never sees a half-written file. Throws l1andi::Error("output", …) on failure.
 void write_file_atomically(const std::string& path, const std::string& text);
