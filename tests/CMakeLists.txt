@@ -39,11 +39,13 @@ l1andi_add_test(airframe_tests
 target_link_libraries(airframe_tests PRIVATE l1andi_airframe)
 
 l1andi_add_test(design_tests
-  design/json_input_test.cpp)
+  design/json_input_test.cpp
+  design/design_file_test.cpp)
 target_link_libraries(design_tests PRIVATE l1andi_design)
 
 # Runs the built program as a user would; needs the l1andi target built first.
 l1andi_add_test(cli_tests
-  cli/cli_test.cpp)
+  cli/cli_test.cpp
+  cli/trim_cli_test.cpp)
 add_dependencies(cli_tests l1andi)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)

@@ -122,21 +122,30 @@ std::string violated_limit(const Vec8& z, const TrimLimits& lim) {
     }
     return false;
   };
-  if (check(z(0), lim.alpha_min_rad, lim.alpha_max_rad, "angle of attack (stall)", rad2deg, "deg") ||
-      check(z(1), -lim.beta_max_rad, lim.beta_max_rad, "sideslip", rad2deg, "deg") ||
-      check(z(2), -lim.phi_max_rad, lim.phi_max_rad, "bank angle", rad2deg, "deg") ||
-      check(z(4), lim.surface_min_rad(0), lim.surface_max_rad(0), "aileron", rad2deg, "deg") ||
-      check(z(5), lim.surface_min_rad(1), lim.surface_max_rad(1), "elevator", rad2deg, "deg") ||
-      check(z(6), lim.surface_min_rad(2), lim.surface_max_rad(2), "rudder", rad2deg, "deg") ||
-      check(z(7), lim.throttle_min, lim.throttle_max, "throttle", 1.0, "(model unit)")) {
-    return os.str();
+  // Every violated limit, separated by "; " (the first one is usually the cause).
+  bool any = false;
+  auto add = [&](bool violated) {
+    if (violated) {
+      os << "; ";
+      any = true;
+    }
+  };
+  add(check(z(0), lim.alpha_min_rad, lim.alpha_max_rad, "angle of attack (stall)", rad2deg, "deg"));
+  add(check(z(1), -lim.beta_max_rad, lim.beta_max_rad, "sideslip", rad2deg, "deg"));
+  add(check(z(2), -lim.phi_max_rad, lim.phi_max_rad, "bank angle", rad2deg, "deg"));
+  add(check(z(4), lim.surface_min_rad(0), lim.surface_max_rad(0), "aileron", rad2deg, "deg"));
+  add(check(z(5), lim.surface_min_rad(1), lim.surface_max_rad(1), "elevator", rad2deg, "deg"));
+  add(check(z(6), lim.surface_min_rad(2), lim.surface_max_rad(2), "rudder", rad2deg, "deg"));
+  add(check(z(7), lim.throttle_min, lim.throttle_max, "throttle", 1.0, "(model unit)"));
+  if (any) {
+    const std::string text = os.str();
+    return text.substr(0, text.size() - 2);
   }
   return {};
 }
 
 // A limit the point sits on (within 1e-9), for a solver that kept z inside the bounds.
 std::string active_limit(const Vec8& z, const TrimLimits& lim) {
-  Vec8 shrunk_lo, shrunk_hi;
   TrimLimits inner = lim;
   constexpr double margin = 1e-9;
   inner.alpha_min_rad += margin;

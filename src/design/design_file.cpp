@@ -65,8 +65,26 @@ const nlohmann::json* schema_node(const std::vector<std::string>& tokens) {
 
 std::string join_pointer(const std::vector<std::string>& tokens) {
   std::string p;
-  for (const std::string& t : tokens) p += "/" + t;
+  for (const std::string& t : tokens) p += "/" + escape_pointer_token(t);
   return p;
+}
+
+// The value at an instance path, for the message ("got …"); empty if there is none.
+std::string value_at(const nlohmann::json& doc, const std::vector<std::string>& tokens) {
+  const nlohmann::json* v = &doc;
+  for (const std::string& t : tokens) {
+    if (v->is_object() && v->contains(t)) {
+      v = &v->at(t);
+    } else if (v->is_array() && !t.empty() && t.find_first_not_of("0123456789") == std::string::npos &&
+               std::stoul(t) < v->size()) {
+      v = &v->at(std::stoul(t));
+    } else {
+      return {};
+    }
+  }
+  std::string text = v->dump();
+  if (text.size() > 80) text = text.substr(0, 77) + "...";
+  return text;
 }
 
 Vec3 vec3(const nlohmann::json& j) {
@@ -104,9 +122,12 @@ void validate_design_document(const nlohmann::json& doc, const std::string& file
     }
     tokens.push_back(key);
     message = "unknown key (accepted keys here: " + accepted + ")";
-  } else if (const nlohmann::json* node = schema_node(tokens);
-             node != nullptr && node->contains("description")) {
-    message += " (expected: " + node->at("description").get<std::string>() + ")";
+  } else {
+    if (const std::string got = value_at(doc, tokens); !got.empty()) message += ", got " + got;
+    if (const nlohmann::json* node = schema_node(tokens);
+        node != nullptr && node->contains("description")) {
+      message += " (expected: " + node->at("description").get<std::string>() + ")";
+    }
   }
   throw InputError(file, tokens.empty() ? "/" : join_pointer(tokens), message);
 }
@@ -120,6 +141,12 @@ Override parse_override(const std::string& text) {
   o.pointer = text.substr(0, eq);
   if (o.pointer.front() != '/') {
     throw InputError("--set", "", "the pointer must start with '/', got '" + o.pointer + "'");
+  }
+  try {
+    (void)nlohmann::json::json_pointer(o.pointer);  // RFC 6901 syntax (only ~0 and ~1 escapes)
+  } catch (const nlohmann::json::exception&) {
+    throw InputError("--set", "", "malformed JSON pointer '" + o.pointer +
+                                      "' (RFC 6901: '~' must be followed by 0 or 1)");
   }
   const std::string value = text.substr(eq + 1);
   try {

@@ -9,6 +9,11 @@
 namespace l1andi::design {
 namespace {
 
+
+std::string type_name(const nlohmann::json& v) { return v.type_name(); }
+
+}  // namespace
+
 std::string escape_pointer_token(const std::string& key) {
   std::string out;
   for (char c : key) {
@@ -22,10 +27,6 @@ std::string escape_pointer_token(const std::string& key) {
   }
   return out;
 }
-
-std::string type_name(const nlohmann::json& v) { return v.type_name(); }
-
-}  // namespace
 
 InputError::InputError(std::string file, std::string pointer, std::string message)
     : std::runtime_error(file + ": " + (pointer.empty() ? "" : pointer + ": ") + message),

@@ -24,6 +24,9 @@ class InputError : public std::runtime_error {
   std::string file_, pointer_, message_;
 };
 
+/// One reference token of an RFC 6901 JSON pointer: "~" → "~0", "/" → "~1".
+std::string escape_pointer_token(const std::string& key);
+
 /// Reads and parses a JSON file; unreadable files and syntax errors (with line and column)
 /// become InputError.
 nlohmann::json read_json_file(const std::string& path);
