@@ -15,8 +15,6 @@
 #include <numbers>
 #include <string>
 #include <vector>
-#include <cstdio>
-#include <iostream>
 
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
@@ -86,8 +84,8 @@ Controls with_input(const Controls& u, int k, double delta) {
 // the terms summed in ẋ_i: ≈ 10 m/s² (g, F/m) and ≈ 10 rad/s² (Q S c̄ C / J) for the dynamics
 // rows, 1 for the Euler rates, 100 m/s for the navigation rows), plus truncation h² f'''/6 ≲
 // 1e-10 |A_ij| (f''' ~ f' for angles; smaller for velocities, where Q is quadratic). The
-// tolerance is 50 times the rounding estimate plus 1e-8 relative; measured ratio of the
-// difference to the rounding estimate ≤ 2.
+// tolerance is 50 times the rounding estimate plus 1e-8 relative; measured: the difference is at
+// most 2.2 times the rounding estimate (over A and B, both cases below).
 
 constexpr std::array<double, 12> kStateScale = {80, 80, 80, 1, 1, 1, 1, 1, 1, 1000, 1000, 1000};
 constexpr std::array<double, 12> kTermScale = {10, 10, 10, 10, 10, 10, 1, 1, 1, 100, 100, 100};
@@ -162,9 +160,9 @@ INSTANTIATE_TEST_SUITE_P(
 // The linear model predicts the nonlinear response to second order.
 
 // Classical RK4 of the nonlinear plant with fixed controls. With dt = 0.01 s and |λ| ≤ 2 1/s the
-// local error (|λ| dt)⁵/5! ≈ 3e-11 relative: the global error after 0.5 s (≲ 1e-9 relative, and
-// linear in δx since the nominal trajectory is steady) is 1e5 times below the O(|δx|²) term
-// measured here (≈ 1e-4 relative at δx ~ 1e-4 scale).
+// local error (|λ| dt)⁵/5! ≈ 3e-11 relative. Measured: halving dt changes the perturbation δx(T)
+// by 7e-15 (scaled norm), 1.6e5 times below the O(|δx|²) remainder tested (1.2e-9 at δx ~ 1e-4
+// scale), so the integration error does not enter the ratio.
 StateVector integrate(const AirframeModel& model, const MassProperties& mass, StateVector x,
                       const Controls& u, double T_s, int steps) {
   const double dt = T_s / steps;
@@ -181,9 +179,11 @@ StateVector integrate(const AirframeModel& model, const MassProperties& mass, St
 TEST(LineariseResponse, LinearPredictionMatchesTheNonlinearResponseToSecondOrder) {
   // δx(T) of the nonlinear plant (perturbed minus unperturbed trajectory, both RK4) against
   // e^{AT} δx(0), T = 0.5 s, consistent transfer with the CG offset. The error is the quadratic
-  // remainder, O(|δx|²): halving δx must divide it by 4 (ratio 4 (1 + O(|δx|)): the cubic term is
-  // ~1e-4 relative at this size; 4 ± 0.2 allows it 100 times over). Errors are measured in the
-  // scaled norm ‖diag(1/s) e‖ (s = kStateScale) so that metres and radians weigh alike.
+  // remainder, O(|δx|²): halving δx must divide it by 4 (ratio 4 (1 + O(|δx|)); measured 3.9997,
+  // and 4.000 ± 0.001 over sizes 2.5e-5 … 4e-4; the band ± 0.1 leaves room for the cubic term and
+  // for other platforms' rounding). Relative to the response the remainder is 1.05e-5 at size
+  // 1e-4 (tolerance 1e-4). Errors are measured in the scaled norm ‖diag(1/s) e‖ (s =
+  // kStateScale) so that metres and radians weigh alike.
   const RcamModel model;
   const MassProperties mass = mass_with_offset(model, kOffset);
   const OperatingPoint op = trimmed(model, mass);
@@ -200,13 +200,13 @@ TEST(LineariseResponse, LinearPredictionMatchesTheNonlinearResponseToSecondOrder
     const StateVector dx_nonlinear = integrate(model, mass, op.x + dx0, op.u, T, kSteps) - x_nominal;
     const StateVector dx_linear = Phi * dx0;
     EXPECT_LE((dx_nonlinear - dx_linear).cwiseQuotient(scale).norm(),
-              1e-2 * dx_linear.cwiseQuotient(scale).norm())
+              1e-4 * dx_linear.cwiseQuotient(scale).norm())
         << "first-order agreement at size " << size;
     return (dx_nonlinear - dx_linear).cwiseQuotient(scale).norm();
   };
   const double e1 = scaled_error(1e-4), e2 = scaled_error(0.5e-4);
   ASSERT_GT(e2, 0.0);
-  EXPECT_NEAR(e1 / e2, 4.0, 0.2) << "e(1e-4) = " << e1 << ", e(5e-5) = " << e2;
+  EXPECT_NEAR(e1 / e2, 4.0, 0.1) << "e(1e-4) = " << e1 << ", e(5e-5) = " << e2;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -226,7 +226,8 @@ TEST(LineariseRateLoop, RateBlocksAreTheThreeByThreeBlocksOfAAndB) {
 TEST(LineariseRateLoop, G1EqualsBpWithoutCgOffset) {
   // With Δr = 0 the nominal model is the plant, so G1 = ∂ω̇/∂δ = B_p. Both are central
   // differences of the same affine map, so they agree to rounding: ε S / h ≈ 2e-16 · 10 / 1e-6 ≈
-  // 2e-9 absolute against entries ≈ 0.1 … 2.4 rad/s² per rad; tolerance 1e-8.
+  // 2e-9 absolute against entries ≈ 0.02 … 2.5 rad/s² per rad; tolerance 1e-8 (measured: equal,
+  // the library evaluates the same differences for both).
   const RcamModel model;
   const MassProperties nominal = model.nominal_mass_properties();
   const Linearisation L = linearise(model, nominal, nominal, trimmed(model, nominal));
@@ -238,7 +239,8 @@ TEST(LineariseRateLoop, G1IsTheNominalModelEvenWithACgOffset) {
   // The controller's model (67) has Δr = 0 (NOTES §6): with an offset plant, G1 is the B_p of the
   // nominal-mass linearisation at the same operating point, and differs from the plant's B_p
   // (the offset changes J_O and adds −Δr × ∂F/∂δ). Tolerance as in the previous test; the
-  // difference the offset makes is ≈ 1e-3 … 1e-2 of the entries (measured).
+  // offset's own effect is up to 0.046 rad/s² per rad (measured: ∂ṗ/∂δe, a pitch-to-roll coupling
+  // from Δy = 0.3 m, absent from G1), 2 % of the largest entry.
   const RcamModel model;
   const MassProperties mass = mass_with_offset(model, kOffset);
   const MassProperties nominal = model.nominal_mass_properties();
@@ -254,8 +256,9 @@ TEST(LineariseRateLoop, G1IsTheExactSurfaceSlope) {
   // lift through α_t, CY_δR and their transfers; airframes.md §1.5-§1.6), and with Δr = 0 ω̇ =
   // J⁻¹(M − ω × J ω) is affine in M. So G1 Δδ predicts ω̇(δ + Δδ) − ω̇(δ) for a large Δδ (5° on
   // every surface) up to the rounding of G1 (≈ 2e-9 absolute, above) times |Δδ| = 0.087 rad:
-  // ≈ 2e-10, about 1e-9 of the predicted |Δω̇| ≈ 0.2 rad/s². Tolerance 1e-8 relative. The state has
-  // nonzero rates and sideslip, so the rate and β terms are present.
+  // ≈ 2e-10, about 1e-9 of the predicted |Δω̇| ≈ 0.2 rad/s² (measured 1.3e-11 relative; a term
+  // quadratic in δ would show as ≈ 1e-2). Tolerance 1e-8 relative. The state has nonzero rates
+  // and sideslip, so the rate and β terms are present.
   const RcamModel model;
   const MassProperties nominal = model.nominal_mass_properties();
   OperatingPoint op = trimmed(model, nominal);
@@ -277,15 +280,16 @@ TEST(LineariseRateLoop, G1IsTheExactSurfaceSlope) {
 
 TEST(LineariseRateLoop, F1PlusG1DeltaIsTheNominalRateDerivative) {
   // (67): ω̇ = f1 + G1 δ for the nominal model at the operating point — f1 is defined that way,
-  // so only rounding of G1 δ (≈ 2e-9 · 0.2 rad) and of ω̇ (≈ 10 ε · 10 rad/s²) separates them.
-  // Checked at the offset plant's trim, where the nominal model is not in equilibrium.
+  // so only rounding separates them: of ω̇ (≈ 10 ε · 10 rad/s² ≈ 2e-14) and of the product
+  // G1 δ; measured 2e-17 rad/s², tolerance 1e-12. Checked at the offset plant's trim, where the
+  // nominal model is not in equilibrium (|ω̇| = 0.08 rad/s²).
   const RcamModel model;
   const MassProperties mass = mass_with_offset(model, kOffset);
   const MassProperties nominal = model.nominal_mass_properties();
   const OperatingPoint op = trimmed(model, mass);
   const Linearisation L = linearise(model, mass, nominal, op);
   const Vec3 omega_dot = plant_derivative(model, nominal, op.x, op.u).segment<3>(si::p);
-  EXPECT_LE((L.f1 + L.G1 * op.u.surfaces_rad - omega_dot).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LE((L.f1 + L.G1 * op.u.surfaces_rad - omega_dot).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_GT(omega_dot.norm(), 1e-3);  // the nominal model feels the offset plant's trim
 }
 
@@ -329,7 +333,8 @@ struct ModeTable {
 
 // Tolerances: half a unit of the printed third decimal, except the public phugoid damping: the
 // library gives ζ = 0.09547 against the printed 0.096 (0.53 units off), while the other 19 numbers
-// (ω_n, ζ, real roots, both transfers) match within half a unit (largest 0.46: spiral, public).
+// (ω_n, ζ, real roots, both transfers) match within half a unit (largest 0.48 units: Dutch-roll
+// ζ, consistent, 0.377522 against 0.378).
 // ζ_ph = −Re λ/|λ| with Re λ = −0.0139 1/s is the most sensitive entry (a 0.5 % change of Re λ
 // moves it by 5e-4); the A here is confirmed by independent differences and by the nonlinear
 // response above, so the printed value is taken as a rounding of 0.0955 (a double rounding
@@ -455,69 +460,5 @@ TEST(LineariseModes, SweepShortPeriodMatchesTheTableWithAerodynamicsAtTheCg) {
   }
 }
 
-
-TEST(ScratchM, Measure) {
-  for (int c = 0; c < 2; ++c) {
-    const RcamModel model = model_with(c ? MomentTransfer::public_form : MomentTransfer::consistent);
-    const MassProperties mass = mass_with_offset(model, c ? Vec3::Zero() : kOffset);
-    const OperatingPoint op = trimmed(model, mass);
-    const Linearisation L = linearise(model, mass, model.nominal_mass_properties(), op);
-    double worst = 0, worst_rel = 0;
-    for (int j = 0; j < 12; ++j) {
-      const double h = 1e-5 * kStateScale[j];
-      StateVector xp = op.x, xm = op.x; xp(j) += h; xm(j) -= h;
-      const StateVector col = (plant_derivative(model, mass, xp, op.u) - plant_derivative(model, mass, xm, op.u)) / (2.0 * h);
-      for (int i = 0; i < 12; ++i) {
-        const double est = kEps * kTermScale[i] * (1.0 / h + 1.0 / library_step(op.x(j)));
-        worst = std::max(worst, std::abs(L.A(i, j) - col(i)) / est);
-        if (std::abs(col(i)) > 1e-6) worst_rel = std::max(worst_rel, std::abs(L.A(i, j) - col(i)) / std::abs(col(i)));
-      }
-    }
-    for (int j = 0; j < 5; ++j) {
-      const double h = 1e-5 * kInputScale[j];
-      const double u_j = j < 3 ? op.u.surfaces_rad(j) : op.u.throttles(j - 3);
-      const StateVector col = (plant_derivative(model, mass, op.x, with_input(op.u, j, h)) - plant_derivative(model, mass, op.x, with_input(op.u, j, -h))) / (2.0 * h);
-      for (int i = 0; i < 12; ++i) {
-        const double est = kEps * kTermScale[i] * (1.0 / h + 1.0 / library_step(u_j));
-        worst = std::max(worst, std::abs(L.B(i, j) - col(i)) / est);
-      }
-    }
-    std::printf("jac worst ratio %.3g worst rel %.3g\n", worst, worst_rel);
-    std::printf("G1-Bp %.3g  Bp max %.3g\n", (L.G1 - L.B_p).cwiseAbs().maxCoeff(), L.B_p.cwiseAbs().maxCoeff());
-    std::cout << "B_p\n" << L.B_p << "\nG1\n" << L.G1 << "\n";
-    const Vec3 omega_dot = plant_derivative(model, model.nominal_mass_properties(), op.x, op.u).segment<3>(si::p);
-    std::printf("f1 err %.3g omega_dot %.3g\n", (L.f1 + L.G1 * op.u.surfaces_rad - omega_dot).cwiseAbs().maxCoeff(), omega_dot.norm());
-  }
-  {
-  const RcamModel model;
-  const MassProperties nominal = model.nominal_mass_properties();
-  OperatingPoint op = trimmed(model, nominal);
-  op.x(si::v) = 2.0; op.x(si::p) = 0.05; op.x(si::q) = -0.03; op.x(si::r) = 0.04;
-  const RateDynamics rd = nominal_rate_dynamics(model, nominal, op.x, op.u);
-  const Vec3 delta = Vec3::Constant(5.0 * kDeg);
-  Controls deflected = op.u; deflected.surfaces_rad += delta;
-  const Vec3 actual = plant_derivative(model, nominal, op.x, deflected).segment<3>(si::p) - plant_derivative(model, nominal, op.x, op.u).segment<3>(si::p);
-  std::printf("slope rel err %.3g |actual| %.3g\n", (rd.G1*delta-actual).norm()/actual.norm(), actual.norm());
-  }
-  {
-  const RcamModel model;
-  const MassProperties mass = mass_with_offset(model, kOffset);
-  const OperatingPoint op = trimmed(model, mass);
-  const Linearisation L = linearise(model, mass, model.nominal_mass_properties(), op);
-  const Eigen::MatrixXd Phi = (L.A * 0.5).exp();
-  const StateVector x_nominal = integrate(model, mass, op.x, op.u, 0.5, 50);
-  StateVector direction; direction << 0.3, -0.2, 0.4, 0.5, -0.3, 0.2, 0.4, -0.3, 0.2, 0.1, -0.1, 0.3;
-  const StateVector scale = Eigen::Map<const StateVector>(kStateScale.data());
-  for (double size : {4e-4, 2e-4, 1e-4, 5e-5, 2.5e-5}) {
-    const StateVector dx0 = size * scale.cwiseProduct(direction);
-    const StateVector dn = integrate(model, mass, op.x + dx0, op.u, 0.5, 50) - x_nominal;
-    const StateVector dl = Phi * dx0;
-    std::printf("size %.2e err %.4e rel %.3e\n", size, (dn-dl).cwiseQuotient(scale).norm(), (dn-dl).cwiseQuotient(scale).norm()/dl.cwiseQuotient(scale).norm());
-    const StateVector dn100 = integrate(model, mass, op.x + dx0, op.u, 0.5, 100) - integrate(model, mass, op.x, op.u, 0.5, 100);
-    std::printf("   rk4 dt halving change %.3e\n", (dn100-dn).cwiseQuotient(scale).norm());
-  }
-  Eigen::EigenSolver<Eigen::MatrixXd> es(L.A); std::cout << es.eigenvalues().transpose() << "\n";
-  }
-}
 }  // namespace
 }  // namespace l1andi::airframe

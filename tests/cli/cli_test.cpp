@@ -18,75 +18,27 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "support/temp_dir.hpp"
+#include "support/cli.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-struct RunResult {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string quote(const std::string& s) {  // single-quote for /bin/sh
-  std::string q = "'";
-  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-std::size_t count_lines(const std::string& s) {
-  return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
-}
+using l1andi::testing::expect_bad_input;
+using l1andi::testing::quote;
+using l1andi::testing::RunResult;
+using l1andi::testing::slurp;
+using l1andi::testing::count_lines;
 
 // Each test gets its own folder under the system temporary directory, removed afterwards.
-class Cli : public l1andi::testing::TempDirTest {
+class Cli : public l1andi::testing::CliTest {
  protected:
   std::string write_json(const std::string& name, const json& doc) const {
     return write(name, doc.dump(2));
   }
 
-  // Runs `l1andi ARGS` with stdout and stderr redirected to files of the test folder.
-  RunResult run(const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = quote(L1ANDI_CLI_PATH) + " " + args + " >" + quote(out.string()) +
-                            " 2>" + quote(err.string());
-    const int status = std::system(cmd.c_str());
-    RunResult r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    fs::remove(out);
-    fs::remove(err);
-    return r;
-  }
-
 };
 
-// The contract for bad input: exit 2, nothing on stdout, exactly one line on stderr that names
-// the file and (when given) the JSON pointer, in the form "FILE: POINTER: message".
-void expect_bad_input(const RunResult& r, const std::string& file, const std::string& pointer,
-                      const std::string& message_part = "") {
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(r.out, "");
-  EXPECT_EQ(count_lines(r.err), 1u) << r.err;
-  EXPECT_TRUE(!r.err.empty() && r.err.back() == '\n') << r.err;
-  const std::string head = pointer.empty() ? file + ": " : file + ": " + pointer + ": ";
-  EXPECT_EQ(r.err.rfind(head, 0), 0u) << "expected stderr to start with \"" << head
-                                       << "\", got: " << r.err;
-  if (!message_part.empty()) {
-    EXPECT_NE(r.err.find(message_part), std::string::npos)
-        << "expected \"" << message_part << "\" in: " << r.err;
-  }
-}
 
 // 1/(s + 2): ‖h‖₁ = ∫ e^{−2t} dt = 1/2, ‖H‖∞ = |H(0)| = 1/2.
 const json kFirstOrder = json::parse(R"({"A": [[-2]], "B": [[1]], "C": [[1]]})");

@@ -19,12 +19,17 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "support/temp_dir.hpp"
+#include "support/cli.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using l1andi::testing::expect_bad_input;
+using l1andi::testing::quote;
+using l1andi::testing::RunResult;
+using l1andi::testing::slurp;
+using l1andi::testing::count_lines;
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
@@ -39,49 +44,12 @@ constexpr double kThrottleTableTol = 5e-7;
 // |f| ≲ 10 gives ~2e-9, truncation ~1e-12; 1e-7 absolute leaves a wide margin.
 constexpr double kJacobianTol = 1e-7;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string quote(const std::string& s) {  // single-quote for /bin/sh
-  std::string q = "'";
-  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-std::size_t count_lines(const std::string& s) {
-  return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
-}
-
 const fs::path kSource(L1ANDI_SOURCE_DIR);
 const std::string kCruise = (kSource / "designs" / "rcam_cruise.json").string();
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out, err;
-};
-
 // Each test gets its own folder under the system temporary directory, removed afterwards.
-class TrimCli : public l1andi::testing::TempDirTest {
+class TrimCli : public l1andi::testing::CliTest {
  protected:
-  // Runs `l1andi ARGS` with stdout and stderr redirected to files of the test folder.
-  RunResult run(const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = quote(L1ANDI_CLI_PATH) + " " + args + " >" + quote(out.string()) +
-                            " 2>" + quote(err.string());
-    const int status = std::system(cmd.c_str());
-    RunResult r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    fs::remove(out);
-    fs::remove(err);
-    return r;
-  }
-
   // `l1andi trim <cruise design> EXTRA`: expects exit 0 and nothing on stderr, returns stdout
   // parsed (which throws unless stdout is exactly one JSON value).
   json trim(const std::string& extra = "") const {
@@ -106,22 +74,6 @@ void expect_shape(const json& j, const char* key, std::size_t rows, std::size_t 
   }
 }
 
-// The contract for bad input: exit 2, nothing on stdout, exactly one line on stderr of the form
-// "FILE: POINTER: message" (or "FILE: message" without a pointer).
-void expect_bad_input(const RunResult& r, const std::string& file, const std::string& pointer,
-                      const std::string& message_part = "") {
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(r.out, "");
-  EXPECT_EQ(count_lines(r.err), 1u) << r.err;
-  EXPECT_TRUE(!r.err.empty() && r.err.back() == '\n') << r.err;
-  const std::string head = pointer.empty() ? file + ": " : file + ": " + pointer + ": ";
-  EXPECT_EQ(r.err.rfind(head, 0), 0u) << "expected stderr to start with \"" << head
-                                       << "\", got: " << r.err;
-  if (!message_part.empty()) {
-    EXPECT_NE(r.err.find(message_part), std::string::npos)
-        << "expected \"" << message_part << "\" in: " << r.err;
-  }
-}
 
 // ---- The shipped cruise design (80 m/s, 500 m ISA, 120 t, consistent transfer) -------------
 
