@@ -197,7 +197,8 @@ TEST(LineariseResponse, LinearPredictionMatchesTheNonlinearResponseToSecondOrder
   const StateVector scale = Eigen::Map<const StateVector>(kStateScale.data());
   const auto scaled_error = [&](double size) {
     const StateVector dx0 = size * scale.cwiseProduct(direction);
-    const StateVector dx_nonlinear = integrate(model, mass, op.x + dx0, op.u, T, kSteps) - x_nominal;
+    const StateVector dx_nonlinear =
+        integrate(model, mass, op.x + dx0, op.u, T, kSteps) - x_nominal;
     const StateVector dx_linear = Phi * dx0;
     EXPECT_LE((dx_nonlinear - dx_linear).cwiseQuotient(scale).norm(),
               1e-4 * dx_linear.cwiseQuotient(scale).norm())
@@ -300,7 +301,9 @@ struct Mode {
   double wn_rad_s, zeta;
 };
 
-Mode mode_of(std::complex<double> lambda) { return {std::abs(lambda), -lambda.real() / std::abs(lambda)}; }
+Mode mode_of(std::complex<double> lambda) {
+  return {std::abs(lambda), -lambda.real() / std::abs(lambda)};
+}
 
 Mat4 subset(const Eigen::MatrixXd& A, const std::array<int, 4>& idx) {
   Mat4 S;
@@ -319,8 +322,7 @@ std::vector<std::complex<double>> modes(const Mat4& S) {
     const std::complex<double> l = es.eigenvalues()(i);
     if (l.imag() >= 0.0) out.push_back(l);
   }
-  std::sort(out.begin(), out.end(),
-            [](auto a, auto b) { return std::abs(a) > std::abs(b); });
+  std::sort(out.begin(), out.end(), [](auto a, auto b) { return std::abs(a) > std::abs(b); });
   return out;
 }
 
@@ -332,19 +334,23 @@ struct ModeTable {
 };
 
 // Tolerances: half a unit of the printed third decimal, except the public phugoid damping: the
-// library gives ζ = 0.09547 against the printed 0.096 (0.53 units off), while the other 19 numbers
+// library gives ζ = 0.09547 against the printed 0.096 (0.53 units off), while the other 15 numbers
 // (ω_n, ζ, real roots, both transfers) match within half a unit (largest 0.48 units: Dutch-roll
 // ζ, consistent, 0.377522 against 0.378).
 // ζ_ph = −Re λ/|λ| with Re λ = −0.0139 1/s is the most sensitive entry (a 0.5 % change of Re λ
-// moves it by 5e-4); the A here is confirmed by independent differences and by the nonlinear
-// response above, so the printed value is taken as a rounding of 0.0955 (a double rounding
-// 0.09547 → 0.0955 → 0.096 would give it). One unit of the last digit for that entry.
+// moves it by 5e-4). The public A at this point is confirmed by the independent differences above
+// (LineariseJacobians.public_nominal), and the same linearisation matches every other entry, so
+// the discrepancy is taken to be in the printed digit (a double rounding 0.09547 → 0.0955 → 0.096
+// would produce it; the data sheet's generator is not available to check). One unit of the last
+// digit for that entry (the library's value sits 0.47 units inside it).
+// clang-format off
 const ModeTable kModeTables[] = {
     {MomentTransfer::public_form, {1.731, 0.473}, {0.145, 0.096}, {0.762, 0.340}, -1.219, -0.128,
      2.0 * half_unit(3)},
     {MomentTransfer::consistent, {1.315, 0.600}, {0.121, 0.105}, {0.621, 0.378}, -1.235, -0.162,
      half_unit(3)},
 };
+// clang-format on
 
 class LineariseModes : public ::testing::TestWithParam<ModeTable> {};
 

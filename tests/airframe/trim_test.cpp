@@ -14,7 +14,6 @@
 // never with itself, except where two solvers or two executions must agree.
 #include "l1andi/airframe/trim.hpp"
 
-#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -40,7 +39,7 @@ namespace si = state_index;
 using Vec8 = Eigen::Matrix<double, 8, 1>;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kChord_m = 6.6;                         // c̄, airframes.md §1.3
+constexpr double kChord_m = 6.6;                          // c̄, airframes.md §1.3
 constexpr double kThrustPerThrottle_N = 120000.0 * 9.81;  // per engine, §1.7
 
 // Indices of the trim unknowns z = [α, β, φ, θ, δa, δe, δr, δth] (trim.hpp).
@@ -94,8 +93,9 @@ TEST(TrimPublished, SeaLevelIsaTrimIsTheConstantDensityTrim) {
   // above the published constant 1.225. The constant-density trim is z + Δz with the Newton step
   // Δz = −J⁻¹ r_1.225(z) from the ISA trim z (trim_residual takes the AirData; J by central
   // differences here, step 1e-6: its error ≪ 1 % of Δz is harmless, and the step is exact to
-  // O(Δz²) ≈ 1e-18). |Δz| ≤ 1e-8 is 5 times below the tightest half unit of the next test
-  // (δth and θ: 5e-8), so the ISA trim at 0 m stands for the published constant-density point.
+  // O(Δz²) ≈ 1e-17). |Δz| ≤ 1e-8 (measured 2.7e-9, in α and θ) is 5 times below the tightest
+  // half unit of the next test (δth and θ: 5e-8), so the ISA trim at 0 m stands for the
+  // published constant-density point.
   const RcamModel model = model_with(MomentTransfer::public_form);
   const TrimRequest rq = request(model, 85.0, 0.0);
   EXPECT_NEAR(isa_troposphere(0.0).density_kg_m3, 1.225, 2e-8);
@@ -146,12 +146,12 @@ TEST(TrimPublished, EightyFiveMetresPerSecondAtSeaLevelReproducesThePublishedTri
 
 struct PaperRow {
   MomentTransfer transfer;
-  double alpha_deg;   // 4 decimals
-  double u_m_s;       // 4 decimals
-  double w_m_s;       // 4 decimals
-  double dT_deg;      // 3 decimals
-  double dth_rad;     // 6 decimals
-  double thrust_kN;   // per engine, 1 decimal
+  double alpha_deg;  // 4 decimals
+  double u_m_s;      // 4 decimals
+  double w_m_s;      // 4 decimals
+  double dT_deg;     // 3 decimals
+  double dth_rad;    // 6 decimals
+  double thrust_kN;  // per engine, 1 decimal
 };
 
 const PaperRow kPaperRows[] = {
@@ -223,12 +223,11 @@ TEST_P(TrimSolverAgreement, NewtonAndIpoptFindTheSameTrim) {
 
 INSTANTIATE_TEST_SUITE_P(
     NominalAndOffset, TrimSolverAgreement,
-    ::testing::Values(SolverCase{MomentTransfer::consistent, Vec3::Zero(), "consistent_nominal"},
-                      SolverCase{MomentTransfer::consistent, Vec3(0.2, 0.3, 0.25),
-                                 "consistent_offset"},
-                      SolverCase{MomentTransfer::public_form, Vec3::Zero(), "public_nominal"},
-                      SolverCase{MomentTransfer::public_form, Vec3(0.2, 0.3, 0.25),
-                                 "public_offset"}),
+    ::testing::Values(
+        SolverCase{MomentTransfer::consistent, Vec3::Zero(), "consistent_nominal"},
+        SolverCase{MomentTransfer::consistent, Vec3(0.2, 0.3, 0.25), "consistent_offset"},
+        SolverCase{MomentTransfer::public_form, Vec3::Zero(), "public_nominal"},
+        SolverCase{MomentTransfer::public_form, Vec3(0.2, 0.3, 0.25), "public_offset"}),
     [](const ::testing::TestParamInfo<SolverCase>& info) { return std::string(info.param.name); });
 
 // ---------------------------------------------------------------------------------------------
@@ -244,8 +243,8 @@ TEST(TrimCgOffset, TrimIsAnEquilibriumOfTheRigidBody) {
   const TrimResult r = trim(model, rq, paper_limits());
   ASSERT_EQ(r.status, TrimStatus::converged) << r.message;
   const StateVector xd = rigid_body_rates_at(model, rq, r);
-  for (const int i : {si::u, si::v, si::w, si::p, si::q, si::r, si::phi, si::theta, si::psi,
-                      si::altitude}) {
+  for (const int i :
+       {si::u, si::v, si::w, si::p, si::q, si::r, si::phi, si::theta, si::psi, si::altitude}) {
     EXPECT_LE(std::abs(xd(i)), kTrimTolerance) << state_name(i);
   }
   EXPECT_EQ(r.point.x.segment<3>(si::p), Vec3::Zero());
@@ -255,8 +254,8 @@ TEST(TrimCgOffset, SymmetricOffsetLeavesTheLateralTrimZero) {
   // Δr in the plane of symmetry: the model and the rigid body are mirror-symmetric in y, so the
   // lateral residuals vanish identically at β = φ = δa = δr = 0 and the solver must stay there.
   const RcamModel model;
-  const TrimResult r = trim(model, request(model, 80.0, 500.0, Vec3(0.2, 0.0, 0.25)),
-                            paper_limits());
+  const TrimResult r =
+      trim(model, request(model, 80.0, 500.0, Vec3(0.2, 0.0, 0.25)), paper_limits());
   ASSERT_EQ(r.status, TrimStatus::converged) << r.message;
   for (const Unknown k : {kBeta, kPhi, kAileron, kRudder}) {
     EXPECT_LE(std::abs(r.unknowns(k)), kSymmetryZero) << "unknown " << k;
@@ -267,15 +266,15 @@ TEST(TrimCgOffset, SymmetricOffsetLeavesTheLateralTrimZero) {
 
 TEST(TrimCgOffset, RightWingHeavyOffsetNeedsPositiveAileron) {
   // CG to the right, Δr = [0, Δy, 0], Δy > 0. Gravity at the CG gives the moment about O
-  //   Δr × m g_b = (0, Δy, 0) × (0, 0, m g cos θ) = (Δy m g cos θ, 0, 0):
-  // a positive (right-wing-down) rolling moment. The trim needs an aerodynamic Cl < 0, and in
-  // RCAM δA > 0 → Cl = −0.6 δA < 0 (airframes.md §1.2, §1.6), so δa > 0. A mirrored offset
-  // (Δy < 0) needs δa < 0.
+  //   Δr × m g_b = (0, Δy, 0) × m g (−sin θ, 0, cos θ) = m g Δy (cos θ, 0, sin θ),
+  // whose roll component is positive (right wing down). The trim needs an aerodynamic Cl < 0,
+  // and in RCAM δA > 0 → Cl = −0.6 δA < 0 (airframes.md §1.2, §1.6), so δa > 0. A mirrored
+  // offset (Δy < 0) needs δa < 0.
   const RcamModel model;
-  const TrimResult right = trim(model, request(model, 80.0, 500.0, Vec3(0.0, 0.3, 0.0)),
-                                paper_limits());
-  const TrimResult left = trim(model, request(model, 80.0, 500.0, Vec3(0.0, -0.3, 0.0)),
-                               paper_limits());
+  const TrimResult right =
+      trim(model, request(model, 80.0, 500.0, Vec3(0.0, 0.3, 0.0)), paper_limits());
+  const TrimResult left =
+      trim(model, request(model, 80.0, 500.0, Vec3(0.0, -0.3, 0.0)), paper_limits());
   ASSERT_EQ(right.status, TrimStatus::converged) << right.message;
   ASSERT_EQ(left.status, TrimStatus::converged) << left.message;
   EXPECT_GT(right.unknowns(kAileron), 0.0);
@@ -287,10 +286,10 @@ TEST(TrimCgOffset, MirroredLateralOffsetMirrorsTheTrim) {
   // (β, φ, δa, δr) into their negatives; α, θ, δe, δth are unchanged. Both trims converge to
   // ‖r‖ ≲ 1e-14, so they agree to ‖J⁻¹‖·2e-14 ≈ 1e-13, within kSymmetryZero.
   const RcamModel model;
-  const TrimResult right = trim(model, request(model, 80.0, 500.0, Vec3(0.1, 0.3, 0.2)),
-                                paper_limits());
-  const TrimResult left = trim(model, request(model, 80.0, 500.0, Vec3(0.1, -0.3, 0.2)),
-                               paper_limits());
+  const TrimResult right =
+      trim(model, request(model, 80.0, 500.0, Vec3(0.1, 0.3, 0.2)), paper_limits());
+  const TrimResult left =
+      trim(model, request(model, 80.0, 500.0, Vec3(0.1, -0.3, 0.2)), paper_limits());
   ASSERT_EQ(right.status, TrimStatus::converged) << right.message;
   ASSERT_EQ(left.status, TrimStatus::converged) << left.message;
   for (const Unknown k : {kAlpha, kTheta, kElevator, kThrottle}) {
@@ -387,12 +386,13 @@ INSTANTIATE_TEST_SUITE_P(AirframesTable, TrimCgSweep, ::testing::ValuesIn(kSweep
                          });
 
 TEST(TrimCgSweep, AftCgMovesTheTailplaneTowardsZeroWithEitherTransfer) {
-  // The tailplane trims nose-up (δT < 0; δT > 0 → Cm < 0). Moving the CG aft shortens the lever
-  // of the lift ahead of the tail, so less nose-up tail is needed: δT increases towards zero
-  // (consistent column: −8.836° → −2.533°). The library applies the CG shift physically in the
-  // rigid body for both transfers, so the public form shows the same trend (−14.045° at
-  // X_cg = 0.15 → −7.725° at 0.39); only the table's public column, computed with the public
-  // code's transfer, runs the other way (previous test).
+  // The tailplane trims nose-up (δT < 0; δT > 0 → Cm < 0) against Cm0 = −0.59. Moving the CG aft
+  // lengthens the arm of the wing-body lift acting ahead of it (a nose-up moment), so less
+  // nose-up tail is needed: δT increases towards zero (consistent column: −8.836° → −2.533°).
+  // The library applies the CG shift physically in the rigid body for both transfers, so the
+  // public form shows the same trend (−14.045° at X_cg = 0.15 → −7.725° at 0.39); only the
+  // table's public column, computed with the public code's transfer, runs the other way
+  // (previous test).
   for (const MomentTransfer transfer : {MomentTransfer::consistent, MomentTransfer::public_form}) {
     const RcamModel model = model_with(transfer);
     double previous = -std::numeric_limits<double>::infinity();
@@ -473,8 +473,7 @@ TEST_P(TrimInfeasible, PathologicalStartsReturnAStatusWithoutThrowing) {
     TrimResult r;
     EXPECT_NO_THROW(r = trim(model, rq, paper_limits(), GetParam(), start)) << start.transpose();
     if (r.status == TrimStatus::converged) {
-      EXPECT_LE((r.unknowns - reference.unknowns).cwiseAbs().maxCoeff(), 1e-9)
-          << start.transpose();
+      EXPECT_LE((r.unknowns - reference.unknowns).cwiseAbs().maxCoeff(), 1e-9) << start.transpose();
     } else {
       EXPECT_TRUE(r.status == TrimStatus::infeasible || r.status == TrimStatus::max_iterations)
           << to_string(r.status) << " from " << start.transpose();

@@ -24,8 +24,8 @@ struct Linearisation {
   Vec3 f1 = Vec3::Zero();
 };
 
-/// Nominal rate dynamics of (67): G1 = ∂ω̇/∂δ and f1 = ω̇ − G1 δ with Δr = 0 and the model's
-/// nominal inertia scaled to `mass_kg` (the controller knows the mass, not the CG shift).
+/// Nominal rate dynamics of (67): G1 = ∂ω̇/∂δ and f1 = ω̇ − G1 δ for the mass properties
+/// `nominal` with Δr forced to 0 (the controller knows the mass and inertia, not the CG shift).
 struct RateDynamics {
   Vec3 f1 = Vec3::Zero();
   Mat3 G1 = Mat3::Zero();
