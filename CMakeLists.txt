@@ -66,6 +66,13 @@ add_library(l1andi_airframe
   src/airframe/linearise.cpp)
 target_link_libraries(l1andi_airframe PUBLIC l1andi_core PRIVATE PkgConfig::IPOPT)
 
+# Rate controllers (NDI, L1-ANDI, ANDI, L1, MRAC) and the projection operator. Knows nothing of
+# airframes or files: the simulation supplies the nominal model f1, G1 each sample.
+add_library(l1andi_control
+  src/control/projection.cpp
+  src/control/rate_controller.cpp)
+target_link_libraries(l1andi_control PUBLIC l1andi_core)
+
 # The `design` layer: JSON ⇄ typed inputs with JSON-pointer errors. Only it (and cli) read JSON.
 # The design schema is compiled into the program (one source of truth, see design_file.hpp).
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS designs/schema/design.schema.json)

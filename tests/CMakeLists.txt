@@ -38,6 +38,11 @@ l1andi_add_test(airframe_tests
   airframe/linearise_test.cpp)
 target_link_libraries(airframe_tests PRIVATE l1andi_airframe)
 
+l1andi_add_test(control_tests
+  control/projection_test.cpp
+  control/rate_controller_test.cpp)
+target_link_libraries(control_tests PRIVATE l1andi_control)
+
 l1andi_add_test(design_tests
   design/json_input_test.cpp
   design/design_file_test.cpp)

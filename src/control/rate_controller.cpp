@@ -1,0 +1,165 @@
+#include "l1andi/control/rate_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Cholesky>
+#include <Eigen/SVD>
+
+#include "l1andi/core/error.hpp"
+
+namespace l1andi::control {
+namespace {
+
+// Continuous Lyapunov equation for a diagonal Hurwitz A_m: P_ij = Q_ij/(ω_i + ω_j) solves
+// A_mᵀP + PA_m = −Q exactly (control depends on core only, so no general solver here).
+Eigen::Matrix3d lyapunov_diagonal(const Eigen::Vector3d& omega, const Eigen::Matrix3d& Q) {
+  Eigen::Matrix3d P;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) P(i, j) = Q(i, j) / (omega(i) + omega(j));
+  }
+  return P;
+}
+
+// Solves M u = r; a near-singular M (reciprocal condition below 1e-8) is solved by a truncated
+// SVD instead, which limits the command rather than producing huge or NaN surfaces.
+Eigen::Vector3d guarded_solve(const Eigen::Matrix3d& M, const Eigen::Vector3d& r, bool& guarded) {
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Vector3d s = svd.singularValues();
+  guarded = !(s(2) > 1e-8 * s(0));
+  if (!guarded) return svd.solve(r);
+  svd.setThreshold(1e-8);
+  return svd.solve(r);
+}
+
+void require_box(const Box& b, const Eigen::Vector3d& nominal, const char* name) {
+  for (int k = 0; k < 3; ++k) {
+    if (!(b.lower(k) < nominal(k) && nominal(k) < b.upper(k))) {
+      throw Error(name, std::string(name) + " box must contain its nominal value " +
+                            std::to_string(nominal(k)) + " strictly (component " +
+                            std::to_string(k) + ")");
+    }
+  }
+  if (!(b.boundary_layer > 0.0 && b.boundary_layer < 1.0)) {
+    throw Error(name, std::string(name) + " box boundary layer must be in (0, 1)");
+  }
+}
+
+}  // namespace
+
+const char* to_string(ControllerKind k) {
+  switch (k) {
+    case ControllerKind::ndi: return "ndi";
+    case ControllerKind::l1andi: return "l1andi";
+    case ControllerKind::andi: return "andi";
+    case ControllerKind::l1: return "l1";
+    case ControllerKind::mrac: return "mrac";
+  }
+  return "unknown";
+}
+
+ControllerKind controller_kind(const std::string& name) {
+  for (ControllerKind k : {ControllerKind::ndi, ControllerKind::l1andi, ControllerKind::andi,
+                           ControllerKind::l1, ControllerKind::mrac}) {
+    if (name == to_string(k)) return k;
+  }
+  throw Error("controller", "unknown controller '" + name + "' (expected ndi, l1andi, andi, l1 or mrac)");
+}
+
+void RateControllerParams::validate() const {
+  for (int k = 0; k < 3; ++k) {
+    if (!(std::isfinite(omega_rad_s(k)) && omega_rad_s(k) > 0.0)) {
+      throw Error("omega_rad_s", "reference-model bandwidths must be finite and > 0");
+    }
+  }
+  if (!(std::isfinite(K_D) && K_D > 0.0)) throw Error("K_D", "K_D must be a finite number > 0");
+  if (!(std::isfinite(Gamma) && Gamma > 0.0)) throw Error("Gamma", "Gamma must be a finite number > 0");
+  if ((Q - Q.transpose()).norm() > 1e-12 * Q.norm() ||
+      Eigen::LLT<Eigen::Matrix3d>(Q).info() != Eigen::Success) {
+    throw Error("Q", "Q must be symmetric positive definite");
+  }
+  require_box(lambda_box, Eigen::Vector3d::Ones(), "lambda_box");
+  require_box(theta_box, Eigen::Vector3d::Zero(), "theta_box");
+  require_box(sigma_box, Eigen::Vector3d::Zero(), "sigma_box");
+  if (kind == ControllerKind::l1 || kind == ControllerKind::mrac) {
+    const Eigen::Vector3d s = Eigen::JacobiSVD<Eigen::Matrix3d>(B_p).singularValues();
+    if (!(s(2) > 1e-10 * s(0))) throw Error("B_p", "B_p must be invertible for the linear baseline");
+  }
+}
+
+RateController::RateController(RateControllerParams params) : p_(std::move(params)) {
+  p_.validate();
+  A_m_ = (-p_.omega_rad_s).asDiagonal();
+  P_ = lyapunov_diagonal(p_.omega_rad_s, p_.Q);
+  reset();
+}
+
+void RateController::reset() {
+  signals_ = RateSignals{};
+  u_l1_.setZero();
+  started_ = false;
+}
+
+Eigen::Vector3d RateController::update(const RateInput& in, double dt) {
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw Error("dt", "controller sample time must be > 0");
+  const Eigen::Vector3d& x = in.omega_rad_s;
+  const Eigen::Vector3d& xc = in.omega_cmd_rad_s;
+  const Eigen::Matrix3d& G = linear_baseline() ? p_.B_p : in.G1;
+  RateSignals& s = signals_;
+  if (!started_) {
+    s.predictor = x;  // x̂(0) = x(0): the bound (25) assumes e(0) = 0 (NOTES §1)
+    started_ = true;
+  }
+  const double nx = x.lpNorm<Eigen::Infinity>();
+
+  if (adaptive()) {
+    // Adaptive laws (19) from the prediction error at the start of the sample.
+    const Eigen::Vector3d e = s.predictor - x;
+    const Eigen::Vector3d y = G.transpose() * P_ * e;
+    s.prediction_error_inf = e.lpNorm<Eigen::Infinity>();
+    const Eigen::Vector3d u_prev = s.u_adaptive;
+    s.lambda_hat = project_step(s.lambda_hat, -y.cwiseProduct(u_prev), p_.Gamma, dt, p_.lambda_box);
+    s.theta_hat = project_step(s.theta_hat, -y * nx, p_.Gamma, dt, p_.theta_box);
+    s.sigma_hat = project_step(s.sigma_hat, -y, p_.Gamma, dt, p_.sigma_box);
+    const Eigen::Vector3d eta_hat_rest = s.theta_hat * nx + s.sigma_hat;
+    if (filtered()) {
+      // Low-pass filter (15) with D(s) = 1/s: u̇_L1 = −K_D(λ̂ u_L1 + θ̂‖x‖ + σ̂).
+      u_l1_ += dt * (-p_.K_D * (s.lambda_hat.cwiseProduct(u_l1_) + eta_hat_rest));
+      s.u_adaptive = u_l1_;
+    } else {
+      s.u_adaptive = -eta_hat_rest.cwiseQuotient(s.lambda_hat);  // λ̂ ≥ box lower > 0
+    }
+    // Predictor (17).
+    s.predictor += dt * (A_m_ * s.predictor - A_m_ * xc +
+                         G * (s.lambda_hat.cwiseProduct(s.u_adaptive) + eta_hat_rest));
+  }
+
+  bool guarded = false;
+  if (linear_baseline()) {
+    s.u_baseline = p_.u_trim_rad +
+                   guarded_solve(p_.B_p, (A_m_ - p_.A_p) * x - A_m_ * xc, guarded);
+  } else {
+    const Eigen::Vector3d v_des = A_m_ * (x - xc);  // (14)
+    // NDI inverts G (λ̂ = I); the adaptive inversions invert G λ̂.
+    const Eigen::Matrix3d GL = adaptive() ? Eigen::Matrix3d(G * s.lambda_hat.asDiagonal()) : G;
+    s.u_baseline = guarded_solve(GL, v_des - in.f1, guarded);  // (12), (8) for NDI
+  }
+  s.inversion_guarded = guarded;
+  s.u = s.u_baseline + (adaptive() ? s.u_adaptive : Eigen::Vector3d::Zero());
+  return s.u;
+}
+
+double adaptation_step_limit(const RateControllerParams& p, const Eigen::Matrix3d& G,
+                             double regressor) {
+  const Eigen::Matrix3d P = lyapunov_diagonal(p.omega_rad_s, p.Q);
+  const double phi = std::max(regressor, 1.0);
+  double limit = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) {
+    const double g = std::abs(G(i, i));
+    if (g > 0.0) limit = std::min(limit, p.omega_rad_s(i) / (p.Gamma * g * g * P(i, i) * phi * phi));
+  }
+  return limit;
+}
+
+}  // namespace l1andi::control
