@@ -4,9 +4,9 @@
 //
 //   build/bench/l1andi_airframe_bench
 
-#include <numbers>
-
 #include <benchmark/benchmark.h>
+
+#include <numbers>
 
 #include "l1andi/airframe/rcam.hpp"
 #include "l1andi/airframe/trim.hpp"

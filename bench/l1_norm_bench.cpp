@@ -5,12 +5,12 @@
 //
 //   build/bench/l1andi_bench --benchmark_min_time=0.5
 
+#include <benchmark/benchmark.h>
+
 #include <cmath>
 #include <fstream>
-#include <random>
-
-#include <benchmark/benchmark.h>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "l1andi/analysis/l1_design.hpp"

@@ -18,7 +18,9 @@ Controls with_input(const Controls& u, int k, double delta) {
   return c;
 }
 
-double input_value(const Controls& u, int k) { return k < 3 ? u.surfaces_rad(k) : u.throttles(k - 3); }
+double input_value(const Controls& u, int k) {
+  return k < 3 ? u.surfaces_rad(k) : u.throttles(k - 3);
+}
 
 }  // namespace
 
@@ -48,12 +50,15 @@ Linearisation linearise(const AirframeModel& model, const MassProperties& mass,
     StateVector xp = op.x, xm = op.x;
     xp(k) += h;
     xm(k) -= h;
-    L.A.col(k) = (plant_derivative(model, mass, xp, op.u) - plant_derivative(model, mass, xm, op.u)) / (2 * h);
+    L.A.col(k) =
+        (plant_derivative(model, mass, xp, op.u) - plant_derivative(model, mass, xm, op.u)) /
+        (2 * h);
   }
   for (int k = 0; k < nu; ++k) {
     const double h = step_for(input_value(op.u, k));
     L.B.col(k) = (plant_derivative(model, mass, op.x, with_input(op.u, k, h)) -
-                  plant_derivative(model, mass, op.x, with_input(op.u, k, -h))) / (2 * h);
+                  plant_derivative(model, mass, op.x, with_input(op.u, k, -h))) /
+                 (2 * h);
   }
   L.A_p = L.A.block<3, 3>(state_index::p, state_index::p);
   L.B_p = L.B.block<3, 3>(state_index::p, 0);

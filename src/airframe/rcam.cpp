@@ -14,13 +14,12 @@
 // only read.
 #include "l1andi/airframe/rcam.hpp"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <iomanip>
 #include <numbers>
 #include <sstream>
 #include <string>
-
-#include <Eigen/Geometry>
 
 #include "l1andi/core/error.hpp"
 

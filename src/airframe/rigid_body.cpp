@@ -18,21 +18,20 @@
 // the tests check this identity against the CG-form equations.)
 #include "l1andi/airframe/rigid_body.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>  // cross products
 #include <cmath>
 #include <sstream>
 #include <string>
-
-#include <Eigen/Cholesky>
-#include <Eigen/Geometry>  // cross products
 
 #include "l1andi/core/error.hpp"
 
 namespace l1andi::airframe {
 namespace {
 
-constexpr const char* kStateNames[12] = {"u_m_s",   "v_m_s",     "w_m_s",   "p_rad_s",
-                                         "q_rad_s", "r_rad_s",   "phi_rad", "theta_rad",
-                                         "psi_rad", "north_m",   "east_m",  "altitude_m"};
+constexpr const char* kStateNames[12] = {"u_m_s",   "v_m_s",   "w_m_s",   "p_rad_s",
+                                         "q_rad_s", "r_rad_s", "phi_rad", "theta_rad",
+                                         "psi_rad", "north_m", "east_m",  "altitude_m"};
 
 // Relative asymmetry accepted in J_cg: a tensor assembled or rotated in floating point is
 // symmetric to a few ε; a typing error is not. The Cholesky factor reads the lower triangle only,
@@ -76,8 +75,8 @@ Mat3 rotation_321(double sf, double cf, double st, double ct, double ss, double 
 
 const char* state_name(int index) {
   if (index < 0 || index >= 12) {
-    throw Error("index", "state index " + std::to_string(index) +
-                             " is out of range (valid: 0 ... 11)");
+    throw Error("index",
+                "state index " + std::to_string(index) + " is out of range (valid: 0 ... 11)");
   }
   return kStateNames[index];
 }
@@ -98,8 +97,8 @@ Vec3 gravity_body(double phi, double theta, double g) {
 
 // R_NB = R_z(ψ) R_y(θ) R_x(φ) (3-2-1: yaw, then pitch, then roll, from NED to body).
 Mat3 body_to_ned(double phi, double theta, double psi) {
-  return rotation_321(std::sin(phi), std::cos(phi), std::sin(theta), std::cos(theta),
-                      std::sin(psi), std::cos(psi));
+  return rotation_321(std::sin(phi), std::cos(phi), std::sin(theta), std::cos(theta), std::sin(psi),
+                      std::cos(psi));
 }
 
 StateVector rigid_body_derivative(const StateVector& x, const MassProperties& mass,

@@ -1,29 +1,30 @@
 #include "l1andi/airframe/trim.hpp"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <mutex>
 #include <numbers>
 #include <sstream>
-
-#include <Eigen/LU>
 
 #include "l1andi/core/error.hpp"
 #include "trim_internal.hpp"
 
 namespace l1andi::airframe {
 
-
 const char* to_string(TrimClosing c) {
   return c == TrimClosing::wings_level ? "wings_level" : "zero_sideslip";
 }
 const char* to_string(TrimStatus s) {
   switch (s) {
-    case TrimStatus::converged: return "converged";
-    case TrimStatus::converged_inaccurate: return "converged_inaccurate";
-    case TrimStatus::infeasible: return "infeasible";
-    case TrimStatus::max_iterations: return "max_iterations";
+    case TrimStatus::converged:
+      return "converged";
+    case TrimStatus::converged_inaccurate:
+      return "converged_inaccurate";
+    case TrimStatus::infeasible:
+      return "infeasible";
+    case TrimStatus::max_iterations:
+      return "max_iterations";
   }
   return "unknown";
 }
@@ -82,7 +83,7 @@ Vec8 trim_residual(const AirframeModel& model, const TrimRequest& rq, const AirD
 // order 0.01 … 1): truncation O(h²)·r''' ~ 1e-12, rounding O(ε r / h) ~ 1e-9 relative — ample
 // for Newton steps (the converged residual is limited by r itself, not by J).
 Mat8 trim_jacobian(const AirframeModel& model, const TrimRequest& rq, const AirData& air,
-              const Vec8& z) {
+                   const Vec8& z) {
   Mat8 J;
   for (int k = 0; k < 8; ++k) {
     const double h = 1e-6 * std::max(1.0, std::abs(z(k)));
@@ -104,7 +105,7 @@ Vec8 default_guess(const TrimRequest& rq, const TrimLimits& lim) {
   return z;
 }
 
-// The first violated limit, with its margin, or "" if none.
+// Every violated limit with its margin (see below), or "" if none.
 std::string violated_limit(const Vec8& z, const TrimLimits& lim) {
   constexpr double rad2deg = 180.0 / std::numbers::pi;
   std::ostringstream os;
@@ -163,7 +164,8 @@ std::string active_limit(const Vec8& z, const TrimLimits& lim) {
 void classify(TrimResult& r, const TrimLimits& lim, bool hit_iteration_limit) {
   r.residual_norm = r.residual.norm();
   std::string limit = violated_limit(r.unknowns, lim);
-  if (limit.empty() && r.residual_norm > kTrimInaccurateTolerance) limit = active_limit(r.unknowns, lim);
+  if (limit.empty() && r.residual_norm > kTrimInaccurateTolerance)
+    limit = active_limit(r.unknowns, lim);
   if (!std::isfinite(r.residual_norm)) {
     r.status = TrimStatus::infeasible;
     r.message = "the iteration diverged (non-finite residual)";
@@ -227,14 +229,14 @@ SolveOutcome solve_newton(const AirframeModel& model, const TrimRequest& rq, con
 
 }  // namespace
 
-
 TrimResult trim(const AirframeModel& model, const TrimRequest& rq, const TrimLimits& lim,
                 TrimSolver solver, const std::optional<Vec8>& initial_guess) {
   if (!(std::isfinite(rq.airspeed_m_s) && rq.airspeed_m_s > 0.0)) {
-    throw Error("airspeed_m_s", "airspeed must be a finite number > 0 m/s, got " +
-                                    std::to_string(rq.airspeed_m_s));
+    throw Error("airspeed_m_s",
+                "airspeed must be a finite number > 0 m/s, got " + std::to_string(rq.airspeed_m_s));
   }
-  if (!std::isfinite(rq.flight_path_rad) || std::abs(rq.flight_path_rad) >= 0.5 * std::numbers::pi) {
+  if (!std::isfinite(rq.flight_path_rad) ||
+      std::abs(rq.flight_path_rad) >= 0.5 * std::numbers::pi) {
     throw Error("flight_path_deg", "flight-path angle must be within (-90, 90) deg");
   }
   const AirData air = isa_troposphere(rq.altitude_m);

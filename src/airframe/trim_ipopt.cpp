@@ -2,11 +2,10 @@
 // a zero objective (a feasibility problem) and the limits as variable bounds, so that a
 // condition beyond the limits ends at a bound with a nonzero residual. Exact first derivatives
 // are replaced by the central differences of trim.cpp; the Hessian by limited-memory BFGS.
-#include <mutex>
-
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
+#include <mutex>
 
 #include "trim_internal.hpp"
 
@@ -21,8 +20,8 @@ class TrimNlp final : public Ipopt::TNLP {
   TrimNlp(const AirframeModel& model, const TrimRequest& rq, const AirData& air,
           const TrimLimits& lim, const Vec8& z0)
       : model_(model), rq_(rq), air_(air), z0_(z0) {
-    lower_ << lim.alpha_min_rad, -lim.beta_max_rad, -lim.phi_max_rad, -1.4,
-        lim.surface_min_rad(0), lim.surface_min_rad(1), lim.surface_min_rad(2), lim.throttle_min;
+    lower_ << lim.alpha_min_rad, -lim.beta_max_rad, -lim.phi_max_rad, -1.4, lim.surface_min_rad(0),
+        lim.surface_min_rad(1), lim.surface_min_rad(2), lim.throttle_min;
     upper_ << lim.alpha_max_rad, lim.beta_max_rad, lim.phi_max_rad, 1.4, lim.surface_max_rad(0),
         lim.surface_max_rad(1), lim.surface_max_rad(2), lim.throttle_max;
     solution_ = z0_.cwiseMax(lower_).cwiseMin(upper_);
@@ -37,8 +36,7 @@ class TrimNlp final : public Ipopt::TNLP {
     index_style = C_STYLE;
     return true;
   }
-  bool get_bounds_info(Index, Number* x_l, Number* x_u, Index, Number* g_l,
-                       Number* g_u) override {
+  bool get_bounds_info(Index, Number* x_l, Number* x_u, Index, Number* g_l, Number* g_u) override {
     for (int k = 0; k < 8; ++k) {
       x_l[k] = lower_(k);
       x_u[k] = upper_(k);

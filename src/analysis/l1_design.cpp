@@ -1,12 +1,11 @@
 #include "l1andi/analysis/l1_design.hpp"
 
-#include <cmath>
-#include <sstream>
-
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <cmath>
+#include <sstream>
 
 #include "l1andi/core/error.hpp"
 
@@ -101,8 +100,7 @@ lti::StateSpace h1_system(const Eigen::MatrixXd& A_m, const Eigen::MatrixXd& G, 
   return lti::series(one_minus_c_times_g, resolvent);
 }
 
-lti::StateSpace c_phi_inv_system(const Eigen::MatrixXd& A_m, const Eigen::MatrixXd& G,
-                                 double a) {
+lti::StateSpace c_phi_inv_system(const Eigen::MatrixXd& A_m, const Eigen::MatrixXd& G, double a) {
   const Eigen::Index m = A_m.rows();
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(m, m);
   const Eigen::MatrixXd Ginv = G.fullPivLu().inverse();
@@ -133,10 +131,10 @@ L1DesignAnalysis analyse_l1_design(const L1DesignInputs& in, double relative_tol
   const double drift = in.theta_b * in.d_theta + in.sigma_b * in.d_sigma;
   const double tb2 = in.theta_b * in.theta_b, sb2 = in.sigma_b * in.sigma_b;
   const double dm = static_cast<double>(m);
-  r.Theta_paper = 4.0 * (1.0 + tb2 + sb2 + pq * drift);                         // (22)
+  r.Theta_paper = 4.0 * (1.0 + tb2 + sb2 + pq * drift);  // (22)
   r.Theta_mimo = dm * ((1.0 - in.lambda_min) * (1.0 - in.lambda_min) + 4.0 * tb2 + 4.0 * sb2) +
-                 4.0 * dm * pq * drift;                                         // NOTES §5
-  r.bound35 = std::sqrt(r.Theta_mimo / (r.lyapunov.lambda_min * in.Gamma));      // (35)
+                 4.0 * dm * pq * drift;                                      // NOTES §5
+  r.bound35 = std::sqrt(r.Theta_mimo / (r.lyapunov.lambda_min * in.Gamma));  // (35)
   r.bound35_paper = std::sqrt(r.Theta_paper / (r.lyapunov.lambda_min * in.Gamma));
 
   const lti::StateSpace filter = low_pass_filter(m, a);

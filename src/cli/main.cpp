@@ -2,19 +2,18 @@
 // usage (one line on stderr naming the file, the JSON pointer and what was expected; nothing on
 // stdout). CLI11's own codes (100-127) are mapped onto this scheme.
 
+#include <CLI/CLI.hpp>
 #include <iostream>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
+#include "l1andi/airframe/linearise.hpp"
+#include "l1andi/airframe/trim.hpp"
 #include "l1andi/analysis/l1_design.hpp"
 #include "l1andi/core/error.hpp"
 #include "l1andi/core/version.hpp"
-#include "l1andi/airframe/linearise.hpp"
-#include "l1andi/airframe/trim.hpp"
 #include "l1andi/design/design_file.hpp"
 #include "l1andi/design/json_input.hpp"
 #include "l1andi/design/lti_files.hpp"
@@ -128,11 +127,13 @@ std::vector<l1andi::design::Override> overrides_of(const TrimOptions& o) {
         v.push_back(std::stod(item, &used));
         if (used != item.size()) throw std::invalid_argument(item);
       } catch (const std::exception&) {
-        throw l1andi::design::InputError("--cg", "", "expected three numbers DX,DY,DZ in m, got '" + o.cg + "'");
+        throw l1andi::design::InputError(
+            "--cg", "", "expected three numbers DX,DY,DZ in m, got '" + o.cg + "'");
       }
     }
     if (v.size() != 3) {
-      throw l1andi::design::InputError("--cg", "", "expected three numbers DX,DY,DZ in m, got '" + o.cg + "'");
+      throw l1andi::design::InputError("--cg", "",
+                                       "expected three numbers DX,DY,DZ in m, got '" + o.cg + "'");
     }
     out.push_back({"/cg/offset_m", v});
   }
@@ -146,11 +147,14 @@ int run_trim(const TrimOptions& o) {
   const airframe::TrimRequest rq = design::trim_request(d, *model);
   const airframe::ActuatorSet actuators = design::actuator_set(d, model->engines());
   // RCAM: CL_max of the cubic post-stall lift curve at α = 18.0° (airframes.md §1.5).
-  const airframe::TrimLimits limits = airframe::TrimLimits::from(actuators, 18.0 * 3.14159265358979323846 / 180.0);
+  const airframe::TrimLimits limits =
+      airframe::TrimLimits::from(actuators, 18.0 * 3.14159265358979323846 / 180.0);
   const airframe::TrimResult r = airframe::trim(
-      *model, rq, limits, o.solver == "ipopt" ? airframe::TrimSolver::ipopt : airframe::TrimSolver::newton);
+      *model, rq, limits,
+      o.solver == "ipopt" ? airframe::TrimSolver::ipopt : airframe::TrimSolver::newton);
   std::optional<airframe::Linearisation> lin;
-  if (r.status == airframe::TrimStatus::converged || r.status == airframe::TrimStatus::converged_inaccurate) {
+  if (r.status == airframe::TrimStatus::converged ||
+      r.status == airframe::TrimStatus::converged_inaccurate) {
     airframe::MassProperties nominal = design::mass_properties(d, *model);
     nominal.cg_offset_m.setZero();
     lin = airframe::linearise(*model, rq.mass, nominal, r.point);
@@ -195,20 +199,27 @@ int main(int argc, char** argv) {
       "CG offset), then linearise: prints status, residual, angles, surfaces, throttles, the "
       "state, A, B, A_p, B_p and G1 of eq (67).");
   trim->add_option("DESIGN", to.design, "design file (designs/*.json)")->required();
-  trim->add_option("--airspeed", to.airspeed_m_s, "true airspeed, m/s (overrides /flight_condition/airspeed_m_s)");
-  trim->add_option("--altitude", to.altitude_m, "altitude, m (overrides /flight_condition/altitude_m)");
+  trim->add_option("--airspeed", to.airspeed_m_s,
+                   "true airspeed, m/s (overrides /flight_condition/airspeed_m_s)");
+  trim->add_option("--altitude", to.altitude_m,
+                   "altitude, m (overrides /flight_condition/altitude_m)");
   trim->add_option("--mass", to.mass_kg, "mass, kg (overrides /mass/mass_kg)");
   trim->add_option("--cg", to.cg, "CG offset DX,DY,DZ in m, body axes (overrides /cg/offset_m)");
-  trim->add_option("--gamma", to.gamma_deg, "flight-path angle, deg (overrides /flight_condition/flight_path_deg)");
-  trim->add_option("--set", to.sets, "override any design value: /json/pointer=VALUE (VALUE as JSON, else a string); repeatable");
+  trim->add_option("--gamma", to.gamma_deg,
+                   "flight-path angle, deg (overrides /flight_condition/flight_path_deg)");
+  trim->add_option(
+      "--set", to.sets,
+      "override any design value: /json/pointer=VALUE (VALUE as JSON, else a string); repeatable");
   trim->add_option("--solver", to.solver, "newton (default, thread-safe) or ipopt")
       ->check(CLI::IsMember({"newton", "ipopt"}));
-  trim->add_option("-o,--output", to.output, "write the JSON result to this file (atomically) instead of stdout");
+  trim->add_option("-o,--output", to.output,
+                   "write the JSON result to this file (atomically) instead of stdout");
 
   bool markdown = false;
   CLI::App* schema = app.add_subcommand(
       "schema", "Print the design-file JSON Schema (draft 7), or its reference documentation.");
-  schema->add_flag("--markdown", markdown, "print the reference documentation (docs/design-file.md) instead");
+  schema->add_flag("--markdown", markdown,
+                   "print the reference documentation (docs/design-file.md) instead");
 
   try {
     app.parse(argc, argv);

@@ -1,11 +1,10 @@
 #include "l1andi/control/rate_controller.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include <Eigen/Cholesky>
-#include <Eigen/SVD>
 
 #include "l1andi/core/error.hpp"
 
@@ -50,11 +49,16 @@ void require_box(const Box& b, const Eigen::Vector3d& nominal, const char* name)
 
 const char* to_string(ControllerKind k) {
   switch (k) {
-    case ControllerKind::ndi: return "ndi";
-    case ControllerKind::l1andi: return "l1andi";
-    case ControllerKind::andi: return "andi";
-    case ControllerKind::l1: return "l1";
-    case ControllerKind::mrac: return "mrac";
+    case ControllerKind::ndi:
+      return "ndi";
+    case ControllerKind::l1andi:
+      return "l1andi";
+    case ControllerKind::andi:
+      return "andi";
+    case ControllerKind::l1:
+      return "l1";
+    case ControllerKind::mrac:
+      return "mrac";
   }
   return "unknown";
 }
@@ -64,7 +68,8 @@ ControllerKind controller_kind(const std::string& name) {
                            ControllerKind::l1, ControllerKind::mrac}) {
     if (name == to_string(k)) return k;
   }
-  throw Error("controller", "unknown controller '" + name + "' (expected ndi, l1andi, andi, l1 or mrac)");
+  throw Error("controller",
+              "unknown controller '" + name + "' (expected ndi, l1andi, andi, l1 or mrac)");
 }
 
 void RateControllerParams::validate() const {
@@ -74,7 +79,8 @@ void RateControllerParams::validate() const {
     }
   }
   if (!(std::isfinite(K_D) && K_D > 0.0)) throw Error("K_D", "K_D must be a finite number > 0");
-  if (!(std::isfinite(Gamma) && Gamma > 0.0)) throw Error("Gamma", "Gamma must be a finite number > 0");
+  if (!(std::isfinite(Gamma) && Gamma > 0.0))
+    throw Error("Gamma", "Gamma must be a finite number > 0");
   if ((Q - Q.transpose()).norm() > 1e-12 * Q.norm() ||
       Eigen::LLT<Eigen::Matrix3d>(Q).info() != Eigen::Success) {
     throw Error("Q", "Q must be symmetric positive definite");
@@ -84,7 +90,8 @@ void RateControllerParams::validate() const {
   require_box(sigma_box, Eigen::Vector3d::Zero(), "sigma_box");
   if (kind == ControllerKind::l1 || kind == ControllerKind::mrac) {
     const Eigen::Vector3d s = Eigen::JacobiSVD<Eigen::Matrix3d>(B_p).singularValues();
-    if (!(s(2) > 1e-10 * s(0))) throw Error("B_p", "B_p must be invertible for the linear baseline");
+    if (!(s(2) > 1e-10 * s(0)))
+      throw Error("B_p", "B_p must be invertible for the linear baseline");
   }
 }
 
@@ -137,8 +144,7 @@ Eigen::Vector3d RateController::update(const RateInput& in, double dt) {
 
   bool guarded = false;
   if (linear_baseline()) {
-    s.u_baseline = p_.u_trim_rad +
-                   guarded_solve(p_.B_p, (A_m_ - p_.A_p) * x - A_m_ * xc, guarded);
+    s.u_baseline = p_.u_trim_rad + guarded_solve(p_.B_p, (A_m_ - p_.A_p) * x - A_m_ * xc, guarded);
   } else {
     const Eigen::Vector3d v_des = A_m_ * (x - xc);  // (14)
     // NDI inverts G (λ̂ = I); the adaptive inversions invert G λ̂.
@@ -157,7 +163,8 @@ double adaptation_step_limit(const RateControllerParams& p, const Eigen::Matrix3
   double limit = std::numeric_limits<double>::infinity();
   for (int i = 0; i < 3; ++i) {
     const double g = std::abs(G(i, i));
-    if (g > 0.0) limit = std::min(limit, p.omega_rad_s(i) / (p.Gamma * g * g * P(i, i) * phi * phi));
+    if (g > 0.0)
+      limit = std::min(limit, p.omega_rad_s(i) / (p.Gamma * g * g * P(i, i) * phi * phi));
   }
   return limit;
 }

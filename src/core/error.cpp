@@ -22,11 +22,11 @@ void require_finite(const Eigen::Ref<const Eigen::MatrixXd>& M, const std::strin
   }
 }
 
-void require_shape(const Eigen::Ref<const Eigen::MatrixXd>& M, Eigen::Index rows,
-                   Eigen::Index cols, const std::string& name, const std::string& why) {
+void require_shape(const Eigen::Ref<const Eigen::MatrixXd>& M, Eigen::Index rows, Eigen::Index cols,
+                   const std::string& name, const std::string& why) {
   if (M.rows() != rows || M.cols() != cols) {
-    throw Error(name, "matrix " + name + " is " + shape_string(M.rows(), M.cols()) +
-                          ", expected " + shape_string(rows, cols) + " (" + why + ")");
+    throw Error(name, "matrix " + name + " is " + shape_string(M.rows(), M.cols()) + ", expected " +
+                          shape_string(rows, cols) + " (" + why + ")");
   }
 }
 

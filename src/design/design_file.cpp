@@ -1,12 +1,11 @@
 #include "l1andi/design/design_file.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <numbers>
 #include <sstream>
-
-#include <Eigen/Eigenvalues>
 #include <valijson/adapters/nlohmann_json_adapter.hpp>
 #include <valijson/schema.hpp>
 #include <valijson/schema_parser.hpp>
@@ -75,7 +74,8 @@ std::string value_at(const nlohmann::json& doc, const std::vector<std::string>& 
   for (const std::string& t : tokens) {
     if (v->is_object() && v->contains(t)) {
       v = &v->at(t);
-    } else if (v->is_array() && !t.empty() && t.find_first_not_of("0123456789") == std::string::npos &&
+    } else if (v->is_array() && !t.empty() &&
+               t.find_first_not_of("0123456789") == std::string::npos &&
                std::stoul(t) < v->size()) {
       v = &v->at(std::stoul(t));
     } else {
@@ -107,13 +107,14 @@ void validate_design_document(const nlohmann::json& doc, const std::string& file
   results.popError(err);  // the first error is the most specific one of the first failure
   std::vector<std::string> tokens;
   for (const std::string& c : err.context) {
-    if (c.size() >= 2 && c.front() == '[' && c.back() == ']') tokens.push_back(c.substr(1, c.size() - 2));
+    if (c.size() >= 2 && c.front() == '[' && c.back() == ']')
+      tokens.push_back(c.substr(1, c.size() - 2));
   }
   std::string message = err.description;
   const std::string unknown = "additionalProperties' constraints: '";
   if (const auto pos = message.find(unknown); pos != std::string::npos) {
-    const std::string key = message.substr(pos + unknown.size(),
-                                           message.size() - pos - unknown.size() - 2);
+    const std::string key =
+        message.substr(pos + unknown.size(), message.size() - pos - unknown.size() - 2);
     std::string accepted;
     if (const nlohmann::json* node = schema_node(tokens); node && node->contains("properties")) {
       for (const auto& [k, v] : node->at("properties").items()) {
@@ -145,8 +146,9 @@ Override parse_override(const std::string& text) {
   try {
     (void)nlohmann::json::json_pointer(o.pointer);  // RFC 6901 syntax (only ~0 and ~1 escapes)
   } catch (const nlohmann::json::exception&) {
-    throw InputError("--set", "", "malformed JSON pointer '" + o.pointer +
-                                      "' (RFC 6901: '~' must be followed by 0 or 1)");
+    throw InputError(
+        "--set", "",
+        "malformed JSON pointer '" + o.pointer + "' (RFC 6901: '~' must be followed by 0 or 1)");
   }
   const std::string value = text.substr(eq + 1);
   try {
@@ -179,7 +181,8 @@ Design read_design(const std::string& path, const std::vector<Override>& overrid
                         ? airframe::MomentTransfer::public_form
                         : airframe::MomentTransfer::consistent;
   d.rcam.a0 = af.value("lift_a0", d.rcam.a0);
-  d.rcam.thrust_per_throttle_N = af.value("thrust_per_throttle_N_per_rad", d.rcam.thrust_per_throttle_N);
+  d.rcam.thrust_per_throttle_N =
+      af.value("thrust_per_throttle_N_per_rad", d.rcam.thrust_per_throttle_N);
   const nlohmann::json& mass = doc.at("mass");
   d.mass_kg = mass.at("mass_kg").get<double>();
   if (mass.contains("inertia_cg_kg_m2")) {
@@ -189,7 +192,8 @@ Design read_design(const std::string& path, const std::vector<Override>& overrid
       throw InputError(path, "/mass/inertia_cg_kg_m2", "the inertia tensor must be symmetric");
     }
     if (Eigen::SelfAdjointEigenSolver<Mat3>(J).eigenvalues().minCoeff() <= 0.0) {
-      throw InputError(path, "/mass/inertia_cg_kg_m2", "the inertia tensor must be positive definite");
+      throw InputError(path, "/mass/inertia_cg_kg_m2",
+                       "the inertia tensor must be positive definite");
     }
     d.inertia_cg_kg_m2 = J;
   }
@@ -267,7 +271,8 @@ std::string design_schema_markdown() {
           if (c->contains("$ref")) {
             type = c->at("$ref").get<std::string>().substr(std::string("#/definitions/").size());
           } else if (c->contains("enum")) {
-            for (const auto& e : c->at("enum")) type += (type.empty() ? "" : " \\| ") + e.get<std::string>();
+            for (const auto& e : c->at("enum"))
+              type += (type.empty() ? "" : " \\| ") + e.get<std::string>();
           } else if (c->contains("const")) {
             type = "const " + c->at("const").dump();
           } else {
@@ -280,8 +285,10 @@ std::string design_schema_markdown() {
         }
       };
   walk(s, "");
-  os << "\nTypes: `vector3` = " << s.at("/definitions/vector3/description"_json_pointer).get<std::string>()
-     << " `matrix3` = " << s.at("/definitions/matrix3/description"_json_pointer).get<std::string>() << "\n";
+  os << "\nTypes: `vector3` = "
+     << s.at("/definitions/vector3/description"_json_pointer).get<std::string>()
+     << " `matrix3` = " << s.at("/definitions/matrix3/description"_json_pointer).get<std::string>()
+     << "\n";
   return os.str();
 }
 

@@ -9,7 +9,6 @@
 namespace l1andi::design {
 namespace {
 
-
 std::string type_name(const nlohmann::json& v) { return v.type_name(); }
 
 }  // namespace
@@ -140,9 +139,9 @@ nlohmann::json read_json_file(const std::string& path) {
       const auto at = text.find(what.substr(q1 + 1, q2 - q1 - 1));
       if (at != std::string::npos) where = " at " + line_and_column(text, at + 1);
     }
-    throw InputError(path, "",
-                     "number out of the range of a double" + where +
-                         " (expected finite numbers): " + what);
+    throw InputError(
+        path, "",
+        "number out of the range of a double" + where + " (expected finite numbers): " + what);
   }
 }
 
@@ -219,7 +218,8 @@ std::optional<std::string> ObjectReader::optional_string(const std::string& key)
   used_.insert(key);
   if (!value_.contains(key)) return std::nullopt;
   const nlohmann::json& v = value_.at(key);
-  if (!v.is_string()) throw InputError(file_, pointer(key), "expected a string, got " + type_name(v));
+  if (!v.is_string())
+    throw InputError(file_, pointer(key), "expected a string, got " + type_name(v));
   return v.get<std::string>();
 }
 

@@ -1,7 +1,6 @@
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Eigenvalues>
 
 #include "l1andi/core/error.hpp"
 #include "l1andi/lti/hinf_norm.hpp"
@@ -13,10 +12,12 @@ Eigen::VectorXd hankel_singular_values(const StateSpace& sys) {
   const Eigen::Index n = sys.states();
   if (n == 0) return Eigen::VectorXd(0);
   if (!(spectral_abscissa(sys.A()) < 0.0)) {
-    throw Error("A", "Hankel singular values are undefined: A has an eigenvalue with real part >= 0");
+    throw Error("A",
+                "Hankel singular values are undefined: A has an eigenvalue with real part >= 0");
   }
   // A W_c + W_c Aᵀ = −BBᵀ is the Lyapunov equation of Aᵀ.
-  const Eigen::MatrixXd Wc = LyapunovSolver(sys.A().transpose()).solve(sys.B() * sys.B().transpose());
+  const Eigen::MatrixXd Wc =
+      LyapunovSolver(sys.A().transpose()).solve(sys.B() * sys.B().transpose());
   const Eigen::MatrixXd Wo = LyapunovSolver(sys.A()).solve(sys.C().transpose() * sys.C());
   // σ² = eig(W_c W_o) = eig(Sᵀ W_o S) with W_c = S Sᵀ (symmetric square root, clamped at 0).
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ec(Wc);

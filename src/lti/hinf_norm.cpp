@@ -1,13 +1,12 @@
 #include "l1andi/lti/hinf_norm.hpp"
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <vector>
-
-#include <Eigen/Eigenvalues>
-#include <Eigen/SVD>
 
 #include "l1andi/core/error.hpp"
 

@@ -1,14 +1,13 @@
 #include "l1andi/lti/l1_norm.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <vector>
-
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
-#include <Eigen/LU>
 
 #include "l1andi/core/error.hpp"
 #include "l1andi/lti/lyapunov.hpp"
@@ -41,7 +40,7 @@ struct Level {
   double dt = 0.0;
   Eigen::MatrixXd Phi, Psi, CPsi;
   Eigen::MatrixXd absPhi, absCPsi;  // |Φ|, |CΨ|: scales of their rounding
-  std::vector<Eigen::MatrixXd> W;  // computed on first use (Ladder::gramians)
+  std::vector<Eigen::MatrixXd> W;   // computed on first use (Ladder::gramians)
   MatrixL PhiL, PsiL;  // extended-precision originals of Φ and Ψ (levels ≥ 0, for doubling)
   bool ready = false;
 };
@@ -59,8 +58,7 @@ class Ladder {
   static constexpr int kMaxLevel = 80;
 
   Ladder(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C, double dt0)
-      : A_(A), C_(C), AL_(A.cast<long double>()), dt0_(dt0),
-        levels_(kMaxLevel - kMinLevel + 1) {
+      : A_(A), C_(C), AL_(A.cast<long double>()), dt0_(dt0), levels_(kMaxLevel - kMinLevel + 1) {
     for (Eigen::Index i = 0; i < C.rows(); ++i) {
       M_.push_back(C.row(i).transpose() * C.row(i));
     }
@@ -230,15 +228,15 @@ struct Interval {
 struct Problem {
   const Eigen::MatrixXd& A;
   const Eigen::MatrixXd& C;
-  Eigen::MatrixXd CA;            // C A: the derivative h' = C A x
-  Eigen::MatrixXd A4;            // A⁴, for the interpolation remainder
-  Eigen::MatrixXd CAinv;         // C A⁻¹, for the exact integral of the tail
-  Eigen::MatrixXd sensitivity;   // (i, l): √(W_β,i(l,l)/(2β)) ≥ ∫|c_i e^{At} e_l| dt
+  Eigen::MatrixXd CA;           // C A: the derivative h' = C A x
+  Eigen::MatrixXd A4;           // A⁴, for the interpolation remainder
+  Eigen::MatrixXd CAinv;        // C A⁻¹, for the exact integral of the tail
+  Eigen::MatrixXd sensitivity;  // (i, l): √(W_β,i(l,l)/(2β)) ≥ ∫|c_i e^{At} e_l| dt
   // h_ij ≡ 0: all Markov parameters c_i A^k b_j (k < n) are exactly zero (Cayley–Hamilton).
   // Only structural zeros are exact in floating point, which is the case this catches.
   Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> structural_zero;
-  Eigen::MatrixXd P;             // AᵀP + PA = −I (certified)
-  Eigen::VectorXd gamma;         // γ_i = ‖c_i‖_{P⁻¹} = √(c_i P⁻¹ c_iᵀ)
+  Eigen::MatrixXd P;                   // AᵀP + PA = −I (certified)
+  Eigen::VectorXd gamma;               // γ_i = ‖c_i‖_{P⁻¹} = √(c_i P⁻¹ c_iᵀ)
   std::vector<Eigen::MatrixXd> Wbeta;  // weighted tail Gramians per output
   double beta = 0.0;
   Ladder ladder;
@@ -278,9 +276,8 @@ Interval refine(Problem& pb, Eigen::Index i, const Eigen::VectorXd& xa, int leve
   const double dt4 = dt * dt * dt * dt;
   const double sup_rem = ja.kappa * dt4 / 384.0;
   const double slope = (hb - ja.h) / dt;
-  const CubicOnInterval cubic =
-      analyse_cubic(ja.h, ja.d, (3.0 * slope - 2.0 * ja.d - db) / dt,
-                    (ja.d + db - 2.0 * slope) / (dt * dt), dt);
+  const CubicOnInterval cubic = analyse_cubic(ja.h, ja.d, (3.0 * slope - 2.0 * ja.d - db) / dt,
+                                              (ja.d + db - 2.0 * slope) / (dt * dt), dt);
   Interval r;
   r.leaves = 1;
   if (!cubic.has_root && cubic.min_abs > sup_rem) {
@@ -445,8 +442,8 @@ L1NormResult l1_norm(const StateSpace& sys, const L1NormOptions& options) {
   }
   const double sb = power_of_two_normaliser(sys.B()), sc = power_of_two_normaliser(sys.C());
   if (sb == 1.0 && sc == 1.0) return l1_norm_scaled(sys, options);
-  L1NormResult r = l1_norm_scaled(
-      StateSpace(sys.A(), sb * sys.B(), sc * sys.C(), (sb * sc) * sys.D()), options);
+  L1NormResult r =
+      l1_norm_scaled(StateSpace(sys.A(), sb * sys.B(), sc * sys.C(), (sb * sc) * sys.D()), options);
   const double back = 1.0 / sb / sc;  // two exact steps (each a power of two)
   r.value *= back;
   r.lower *= back;
@@ -522,9 +519,18 @@ L1NormResult l1_norm_scaled(const StateSpace& sys, const L1NormOptions& options)
   const double anorm = A.cwiseAbs().rowwise().sum().maxCoeff();  // ‖A‖_∞ ≥ spectral radius
   const Eigen::MatrixXd A2 = A * A;
   const Eigen::MatrixXd CAinv = A.transpose().partialPivLu().solve(C.transpose()).transpose();
-  Problem pb{A,     C, C * A, A2 * A2, CAinv, Eigen::MatrixXd(p, n), {}, P,
-             Eigen::VectorXd(p), {},
-             0.5 * (-abscissa), Ladder(A, C, 0.5 / anorm)};
+  Problem pb{A,
+             C,
+             C * A,
+             A2 * A2,
+             CAinv,
+             Eigen::MatrixXd(p, n),
+             {},
+             P,
+             Eigen::VectorXd(p),
+             {},
+             0.5 * (-abscissa),
+             Ladder(A, C, 0.5 / anorm)};
   const Eigen::MatrixXd PinvCt = llt.solve(C.transpose());
   for (Eigen::Index i = 0; i < p; ++i) {
     pb.gamma(i) = std::sqrt(std::max(0.0, C.row(i).dot(PinvCt.col(i))));

@@ -1,12 +1,11 @@
 #include "l1andi/lti/lyapunov.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <complex>
 #include <limits>
 #include <sstream>
-
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 
 #include "l1andi/core/error.hpp"
 
@@ -82,7 +81,8 @@ LyapunovSolution solve_lyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd&
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(s.P, Eigen::EigenvaluesOnly);
     s.lambda_min = eig.eigenvalues().minCoeff();
     s.lambda_max = eig.eigenvalues().maxCoeff();
-    s.positive_definite = s.lambda_min > 0 && Eigen::LLT<Eigen::MatrixXd>(s.P).info() == Eigen::Success;
+    s.positive_definite =
+        s.lambda_min > 0 && Eigen::LLT<Eigen::MatrixXd>(s.P).info() == Eigen::Success;
   }
   return s;
 }

@@ -1,9 +1,8 @@
 #include "l1andi/lti/state_space.hpp"
 
-#include <limits>
-
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <limits>
 
 #include "l1andi/core/error.hpp"
 
@@ -48,8 +47,7 @@ Eigen::MatrixXcd StateSpace::evaluate(std::complex<double> s) const {
   // A (numerically) singular sI − A: the response is unbounded at this s.
   const double scale = M.cwiseAbs().maxCoeff();
   if (!(std::abs(lu.determinant()) > 0.0) ||
-      lu.matrixLU().diagonal().cwiseAbs().minCoeff() <=
-          1e-14 * (scale > 0 ? scale : 1.0)) {
+      lu.matrixLU().diagonal().cwiseAbs().minCoeff() <= 1e-14 * (scale > 0 ? scale : 1.0)) {
     throw Error("A", "sI - A is singular at s = (" + std::to_string(s.real()) + ", " +
                          std::to_string(s.imag()) + "): s is an eigenvalue of A");
   }

@@ -1,9 +1,9 @@
 #include "l1andi/report/json_results.hpp"
 
-#include "l1andi/core/error.hpp"
+#include <unistd.h>
 
-#include <cmath>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -11,7 +11,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include <unistd.h>
+#include "l1andi/core/error.hpp"
 
 namespace l1andi::report {
 
@@ -58,9 +58,9 @@ nlohmann::json l1_norm_json(const lti::StateSpace& sys, const lti::L1NormResult&
   j["entry_lower"] = to_json(l1.entry_lower);
   j["entry_upper"] = to_json(l1.entry_upper);
   j["hinf_norm"] = hinf.value;
-  j["hinf_peak_frequency_rad_s"] =
-      std::isfinite(hinf.peak_frequency_rad_s) ? nlohmann::json(hinf.peak_frequency_rad_s)
-                                               : nlohmann::json("infinity");
+  j["hinf_peak_frequency_rad_s"] = std::isfinite(hinf.peak_frequency_rad_s)
+                                       ? nlohmann::json(hinf.peak_frequency_rad_s)
+                                       : nlohmann::json("infinity");
   j["frequency_lower_bound_of_l1_norm"] = hinf.row_sum_peak;
   j["hankel_singular_values"] = to_json(hankel);
   j["states"] = sys.states();
@@ -146,8 +146,8 @@ nlohmann::json trim_json(const airframe::AirframeModel& model, const airframe::T
   for (int k = 0; k < 12; ++k) state[airframe::state_name(k)] = r.point.x(k);
   j["state"] = state;
   static const char* kResidualNames[8] = {
-      "u_dot_m_s2", "v_dot_m_s2", "w_dot_m_s2", "p_dot_rad_s2", "q_dot_rad_s2", "r_dot_rad_s2",
-      "climb_rate_error_m_s", "closing_condition_rad"};
+      "u_dot_m_s2",   "v_dot_m_s2",   "w_dot_m_s2",           "p_dot_rad_s2",
+      "q_dot_rad_s2", "r_dot_rad_s2", "climb_rate_error_m_s", "closing_condition_rad"};
   nlohmann::json res;
   for (int k = 0; k < 8; ++k) res[kResidualNames[k]] = r.residual(k);
   j["residual"] = res;
@@ -178,12 +178,14 @@ nlohmann::json actuators_json(const airframe::ActuatorSet& set) {
     const bool throttle = c.name.rfind("throttle", 0) == 0;
     const double scale = throttle ? 1.0 : deg;
     const std::string unit = throttle ? "" : "_deg";
-    channels.push_back({{"name", c.name},
-                        {"bandwidth_rad_s", c.bandwidth_rad_s},
-                        {"min" + unit, c.min * scale},
-                        {"max" + unit, c.max * scale},
-                        {throttle ? std::string("rate_limit_per_s") : std::string("rate_limit_deg_s"), c.rate_limit * scale},
-                        {"confirmed", c.confirmed}});
+    channels.push_back(
+        {{"name", c.name},
+         {"bandwidth_rad_s", c.bandwidth_rad_s},
+         {"min" + unit, c.min * scale},
+         {"max" + unit, c.max * scale},
+         {throttle ? std::string("rate_limit_per_s") : std::string("rate_limit_deg_s"),
+          c.rate_limit * scale},
+         {"confirmed", c.confirmed}});
   }
   return {{"set", set.name}, {"channels", channels}};
 }
@@ -192,7 +194,8 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   namespace fs = std::filesystem;
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  const fs::path tmp = dir / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()));
+  const fs::path tmp =
+      dir / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()));
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) {
@@ -212,7 +215,8 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   fs::rename(tmp, target, ec);
   if (ec) {
     fs::remove(tmp, ec);
-    throw Error("output", path + ": cannot rename the temporary file into place (" + ec.message() + ")");
+    throw Error("output",
+                path + ": cannot rename the temporary file into place (" + ec.message() + ")");
   }
 }
 

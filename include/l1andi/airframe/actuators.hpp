@@ -5,23 +5,22 @@
 // stays inside them when it starts inside. Units: rad and rad/s for surfaces, the model's unit
 // (per s) for throttles.
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace l1andi::airframe {
 
 struct ActuatorChannel {
-  std::string name;             ///< "aileron", "elevator", "rudder", "throttle_1", …
-  double bandwidth_rad_s = 0;   ///< ω = 1/τ, > 0
-  double min = 0, max = 0;      ///< position limits (rad, or the throttle unit)
-  double rate_limit = 0;        ///< |δ̇| limit (rad/s or unit/s), > 0; +∞ for none
-  bool confirmed = true;        ///< false where the data sheet marks the value unverified [U]
+  std::string name;            ///< "aileron", "elevator", "rudder", "throttle_1", …
+  double bandwidth_rad_s = 0;  ///< ω = 1/τ, > 0
+  double min = 0, max = 0;     ///< position limits (rad, or the throttle unit)
+  double rate_limit = 0;       ///< |δ̇| limit (rad/s or unit/s), > 0; +∞ for none
+  bool confirmed = true;       ///< false where the data sheet marks the value unverified [U]
 };
 
 struct ActuatorSet {
-  std::string name;                      ///< "paper" or "rcam"
+  std::string name;                       ///< "paper" or "rcam"
   std::vector<ActuatorChannel> channels;  ///< surfaces (aileron, elevator, rudder), then throttles
 
   /// Throws l1andi::Error naming the channel for non-positive bandwidths/rate limits or min ≥ max.

@@ -8,10 +8,9 @@
 // F-16 of airframes.md §2 has a power-lag state): engine states are extra states integrated
 // beside the 12 rigid-body states.
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "l1andi/airframe/atmosphere.hpp"
 #include "l1andi/airframe/rigid_body.hpp"
@@ -55,8 +54,7 @@ class AirframeModel {
   }
 
   /// Aerodynamic and propulsive force and moment about O, body axes (gravity excluded).
-  virtual ForcesMoments forces_moments(const StateVector& x, const Controls& u,
-                                       const AirData& air,
+  virtual ForcesMoments forces_moments(const StateVector& x, const Controls& u, const AirData& air,
                                        const Eigen::VectorXd& engine_state) const = 0;
 };
 

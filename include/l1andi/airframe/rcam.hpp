@@ -23,7 +23,7 @@ enum class MomentTransfer { consistent, public_form };
 
 struct RcamOptions {
   MomentTransfer transfer = MomentTransfer::consistent;
-  double a0 = 15.212;                        ///< cubic lift constant (15.2 in Lum's 2011 file)
+  double a0 = 15.212;  ///< cubic lift constant (15.2 in Lum's 2011 file)
   double thrust_per_throttle_N = 120000.0 * 9.81;  ///< N per rad of throttle, per engine
 };
 

@@ -37,7 +37,7 @@ const char* state_name(int index);
 
 struct MassProperties {
   double mass_kg = 0.0;
-  Mat3 J_cg = Mat3::Zero();        ///< inertia tensor about the CG, body axes, kg m² (tensor form)
+  Mat3 J_cg = Mat3::Zero();  ///< inertia tensor about the CG, body axes, kg m² (tensor form)
   Vec3 cg_offset_m = Vec3::Zero();  ///< Δr: CG relative to O, body axes, m
 
   /// J_O = J_cg + m(|Δr|² I − Δr Δrᵀ).

@@ -16,10 +16,9 @@
 // (interior point with the limits as bounds; Ipopt with MUMPS is not thread-safe, so calls are
 // serialised behind one mutex). Both must agree (tested). Outcomes are statuses, never throws.
 
+#include <Eigen/Core>
 #include <optional>
 #include <string>
-
-#include <Eigen/Core>
 
 #include "l1andi/airframe/actuators.hpp"
 #include "l1andi/airframe/airframe_model.hpp"
@@ -47,8 +46,8 @@ struct TrimLimits {
   Vec3 surface_min_rad = Vec3::Constant(-1.0), surface_max_rad = Vec3::Constant(1.0);
   double throttle_min = 0.0, throttle_max = 1.0;
   double alpha_min_rad = -0.2, alpha_max_rad = 0.3;  ///< stall: RCAM's CL_max at 18°
-  double beta_max_rad = 0.35;                         ///< |β| (20°)
-  double phi_max_rad = 1.0;                           ///< |φ| (57°)
+  double beta_max_rad = 0.35;                        ///< |β| (20°)
+  double phi_max_rad = 1.0;                          ///< |φ| (57°)
 
   static TrimLimits from(const ActuatorSet& actuators, double alpha_stall_rad);
 };
@@ -70,7 +69,7 @@ struct TrimResult {
   double residual_norm = 0.0;  ///< Euclidean norm of `residual` (SI units)
   int iterations = 0;
   double time_s = 0.0;
-  std::string binding_limit;   ///< for `infeasible`: which limit, and by how much
+  std::string binding_limit;  ///< for `infeasible`: which limit, and by how much
   std::string message;
 };
 

@@ -20,9 +20,8 @@
 // ‖H1‖_L1 (conservative); γ1, γ2 use the best estimates of the norms, whose enclosures are
 // reported alongside and are narrower than 1e-9 relative by default.
 
-#include <optional>
-
 #include <Eigen/Core>
+#include <optional>
 
 #include "l1andi/lti/l1_norm.hpp"
 #include "l1andi/lti/lyapunov.hpp"
@@ -31,12 +30,12 @@
 namespace l1andi::analysis {
 
 struct L1DesignInputs {
-  Eigen::MatrixXd A_m;      ///< m×m Hurwitz reference dynamics [1/s]
-  Eigen::MatrixXd G;        ///< m×m invertible input matrix
-  double K_D = 0.0;         ///< filter gain [1/s], > 0
-  double lambda_min = 1.0;  ///< lower bound of the control effectiveness, in (0, 1]
-  double Gamma = 0.0;       ///< adaptation gain, > 0
-  Eigen::MatrixXd Q;        ///< m×m symmetric positive definite Lyapunov weight
+  Eigen::MatrixXd A_m;                  ///< m×m Hurwitz reference dynamics [1/s]
+  Eigen::MatrixXd G;                    ///< m×m invertible input matrix
+  double K_D = 0.0;                     ///< filter gain [1/s], > 0
+  double lambda_min = 1.0;              ///< lower bound of the control effectiveness, in (0, 1]
+  double Gamma = 0.0;                   ///< adaptation gain, > 0
+  Eigen::MatrixXd Q;                    ///< m×m symmetric positive definite Lyapunov weight
   double theta_b = 0.0, sigma_b = 0.0;  ///< bounds of ‖θ‖∞, ‖σ‖∞ (Assumption 4), ≥ 0
   double d_theta = 0.0, d_sigma = 0.0;  ///< bounds of ‖θ̇‖∞, ‖σ̇‖∞, ≥ 0
 };
@@ -54,18 +53,18 @@ struct PerformanceBounds {
 
 struct L1DesignAnalysis {
   Eigen::Index channels = 0;
-  double lambda_worst = 0.0;          ///< λ_w = λmin
-  double filter_bandwidth_rad_s = 0;  ///< λ_w K_D
-  NormEnclosure h1;                   ///< ‖H1‖_L1
-  double condition_value = 0.0;       ///< ‖H1‖_L1 θ_b (best estimate)
-  double condition_value_upper = 0.0; ///< certified upper bound of ‖H1‖_L1 θ_b
-  bool condition_met = false;         ///< condition_value_upper < 1
-  lti::LyapunovSolution lyapunov;     ///< P of A_mᵀP + PA_m = −Q with its checks
+  double lambda_worst = 0.0;           ///< λ_w = λmin
+  double filter_bandwidth_rad_s = 0;   ///< λ_w K_D
+  NormEnclosure h1;                    ///< ‖H1‖_L1
+  double condition_value = 0.0;        ///< ‖H1‖_L1 θ_b (best estimate)
+  double condition_value_upper = 0.0;  ///< certified upper bound of ‖H1‖_L1 θ_b
+  bool condition_met = false;          ///< condition_value_upper < 1
+  lti::LyapunovSolution lyapunov;      ///< P of A_mᵀP + PA_m = −Q with its checks
   double lambda_min_Q = 0.0;
   double Theta_paper = 0.0, Theta_mimo = 0.0;
   double bound35 = 0.0, bound35_paper = 0.0;
   NormEnclosure c, c_over_lambda, c_phi_inv_over_lambda;
-  PerformanceBounds mimo, paper;      ///< with Θ_mimo and with Θ_paper
+  PerformanceBounds mimo, paper;  ///< with Θ_mimo and with Θ_paper
 };
 
 /// Validates the inputs (throws l1andi::Error whose subject is the field name: "A_m", "G",

@@ -7,9 +7,9 @@
 //   controller | baseline                                   | adaptive part
 //   NDI        | u = G⁻¹(v_des − f), λ̂ = I  (8)              | none
 //   L1-ANDI    | u_NDI = (Gλ̂)⁻¹(v_des − f)  (12)             | predictor + laws + filter: u_L1
-//   ANDI       | u_NDI as L1-ANDI                           | same laws, no filter: u_ad = −λ̂⁻¹(θ̂‖x‖ + σ̂)
-//   L1         | u_bl = B_p⁻¹((A_m − A_p)x − A_m x_cmd)     | L1 with G = B_p
-//   MRAC       | u_bl as L1                                 | same laws, no filter (u_ad)
+//   ANDI       | u_NDI as L1-ANDI                           | same laws, no filter: u_ad =
+//   −λ̂⁻¹(θ̂‖x‖ + σ̂) L1         | u_bl = B_p⁻¹((A_m − A_p)x − A_m x_cmd)     | L1 with G = B_p MRAC
+//   | u_bl as L1                                 | same laws, no filter (u_ad)
 // with v_des = A_m(x − x_cmd) (14), A_m = −diag(ω_p, ω_q, ω_r) (72), f and G = G1 the nominal
 // model (67) supplied by the caller at the current state (the controller knows nothing of the
 // airframe), and for L1/MRAC the linear model (A_p, B_p) at trim plus the trim surfaces u_trim.
@@ -23,9 +23,8 @@
 // at the first measurement (x̂(0) = x(0), NOTES §1). Forward-Euler adaptation is stable only for
 // dt below a/(Γ g² p φ²) per channel (NOTES §2); `adaptation_step_limit` reports that bound.
 
-#include <string>
-
 #include <Eigen/Core>
+#include <string>
 
 #include "l1andi/control/projection.hpp"
 
@@ -39,8 +38,8 @@ ControllerKind controller_kind(const std::string& name);
 struct RateControllerParams {
   ControllerKind kind = ControllerKind::l1andi;
   Eigen::Vector3d omega_rad_s = Eigen::Vector3d(5.0, 5.0, 3.0);  ///< ω_p, ω_q, ω_r of A_m (72)
-  double K_D = 20.0;      ///< filter gain, 1/s
-  double Gamma = 400.0;   ///< adaptation gain
+  double K_D = 20.0;                                             ///< filter gain, 1/s
+  double Gamma = 400.0;                                          ///< adaptation gain
   Eigen::Matrix3d Q = Eigen::Vector3d(2.0, 5.0, 10.0).asDiagonal();  ///< Lyapunov weight
   Box lambda_box{Eigen::Vector3d::Constant(0.2), Eigen::Vector3d::Constant(1.2), 0.1};
   Box theta_box{Eigen::Vector3d::Constant(-5.0), Eigen::Vector3d::Constant(5.0), 0.1};
@@ -59,7 +58,7 @@ struct RateInput {
   Eigen::Vector3d omega_rad_s = Eigen::Vector3d::Zero();      ///< measured body rates x
   Eigen::Vector3d omega_cmd_rad_s = Eigen::Vector3d::Zero();  ///< x_cmd
   Eigen::Vector3d f1 = Eigen::Vector3d::Zero();               ///< nominal f of (67), rad/s²
-  Eigen::Matrix3d G1 = Eigen::Matrix3d::Identity();           ///< nominal G of (67), rad/s² per rad
+  Eigen::Matrix3d G1 = Eigen::Matrix3d::Identity();  ///< nominal G of (67), rad/s² per rad
 };
 
 /// Read-only internal signals, for logging and metrics.
@@ -70,7 +69,7 @@ struct RateSignals {
   Eigen::Vector3d u_baseline = Eigen::Vector3d::Zero();  ///< u_NDI or u_bl (absolute surfaces)
   Eigen::Vector3d u_adaptive = Eigen::Vector3d::Zero();  ///< u_L1 or u_ad
   Eigen::Vector3d u = Eigen::Vector3d::Zero();           ///< the command sent
-  double prediction_error_inf = 0.0;                      ///< ‖x̂ − x‖∞ at this sample
+  double prediction_error_inf = 0.0;                     ///< ‖x̂ − x‖∞ at this sample
   bool inversion_guarded = false;  ///< Gλ̂ (or B_p) was near-singular: the command was limited
 };
 
@@ -88,8 +87,12 @@ class RateController {
 
  private:
   bool adaptive() const { return p_.kind != ControllerKind::ndi; }
-  bool filtered() const { return p_.kind == ControllerKind::l1andi || p_.kind == ControllerKind::l1; }
-  bool linear_baseline() const { return p_.kind == ControllerKind::l1 || p_.kind == ControllerKind::mrac; }
+  bool filtered() const {
+    return p_.kind == ControllerKind::l1andi || p_.kind == ControllerKind::l1;
+  }
+  bool linear_baseline() const {
+    return p_.kind == ControllerKind::l1 || p_.kind == ControllerKind::mrac;
+  }
 
   RateControllerParams p_;
   Eigen::Matrix3d A_m_, P_;

@@ -4,10 +4,9 @@
 //  - outcomes of numerical work (non-convergence, divergence) are statuses in result structs.
 // Library code never calls exit/abort; only the CLI turns errors into exit codes.
 
+#include <Eigen/Core>
 #include <stdexcept>
 #include <string>
-
-#include <Eigen/Core>
 
 namespace l1andi {
 
@@ -28,8 +27,8 @@ class Error : public std::runtime_error {
 void require_finite(const Eigen::Ref<const Eigen::MatrixXd>& M, const std::string& name);
 
 /// Throws Error(name, ...) unless M has the given shape (rows × cols).
-void require_shape(const Eigen::Ref<const Eigen::MatrixXd>& M, Eigen::Index rows,
-                   Eigen::Index cols, const std::string& name, const std::string& why);
+void require_shape(const Eigen::Ref<const Eigen::MatrixXd>& M, Eigen::Index rows, Eigen::Index cols,
+                   const std::string& name, const std::string& why);
 
 /// "3×4" — shapes in messages.
 std::string shape_string(Eigen::Index rows, Eigen::Index cols);

@@ -6,11 +6,10 @@
 // the schema (errors carry the JSON pointer) → typed read with the remaining semantic checks.
 
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "l1andi/airframe/actuators.hpp"
 #include "l1andi/airframe/rcam.hpp"

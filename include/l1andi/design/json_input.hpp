@@ -2,13 +2,12 @@
 // Strict reading of JSON input files into typed values. Every error names the file, the JSON
 // pointer of the offending value (RFC 6901) and what was expected; unknown keys are errors.
 
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
-
-#include <Eigen/Core>
-#include <nlohmann/json.hpp>
 
 namespace l1andi::design {
 

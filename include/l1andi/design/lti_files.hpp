@@ -5,9 +5,8 @@
 //            "d_sigma"}   (matrices as arrays of rows; see analysis/l1_design.hpp)
 // Optional in both: "description" (a string, ignored by the computation).
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "l1andi/analysis/l1_design.hpp"
 #include "l1andi/lti/state_space.hpp"

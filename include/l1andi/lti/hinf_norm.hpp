@@ -11,11 +11,11 @@
 namespace l1andi::lti {
 
 struct HinfResult {
-  double value = 0.0;                  ///< sup σ_max(H(jω)) found (lower bound of ‖H‖∞)
-  double peak_frequency_rad_s = 0.0;   ///< ω of the peak (+∞ when the feedthrough D wins)
-  double entry_peak = 0.0;             ///< max_ij sup_ω |H_ij(jω)|
-  double row_sum_peak = 0.0;           ///< max_i sup_ω Σ_j |H_ij(jω)|  (≤ ‖H‖_L1)
-  long evaluations = 0;                ///< frequency points evaluated
+  double value = 0.0;                 ///< sup σ_max(H(jω)) found (lower bound of ‖H‖∞)
+  double peak_frequency_rad_s = 0.0;  ///< ω of the peak (+∞ when the feedthrough D wins)
+  double entry_peak = 0.0;            ///< max_ij sup_ω |H_ij(jω)|
+  double row_sum_peak = 0.0;          ///< max_i sup_ω Σ_j |H_ij(jω)|  (≤ ‖H‖_L1)
+  long evaluations = 0;               ///< frequency points evaluated
 };
 
 /// Requires A Hurwitz (throws l1andi::Error("A", …) otherwise): the peak gain of an unstable

@@ -6,8 +6,8 @@
 // Method (a refinement of Rutland & Lane, Systems & Control Letters 26(3), 1995):
 //  * Exact propagation. On a step of length Δ the state x_j(t) = e^{At} b_j is advanced by
 //    Φ(Δ) = e^{AΔ}, and ∫ h over the step is computed exactly as c_i Ψ(Δ) x_j with
-//    Ψ(Δ) = ∫₀^Δ e^{Aτ} dτ, and ∫ h² as x_jᵀ W_i(Δ) x_j with W_i(Δ) = ∫₀^Δ e^{Aᵀτ} c_iᵀ c_i e^{Aτ} dτ.
-//    (Φ, Ψ, W) come from a Taylor series at ‖AΔ‖ ≤ ½ and exact doubling formulas above it
+//    Ψ(Δ) = ∫₀^Δ e^{Aτ} dτ, and ∫ h² as x_jᵀ W_i(Δ) x_j with W_i(Δ) = ∫₀^Δ e^{Aᵀτ} c_iᵀ c_i e^{Aτ}
+//    dτ. (Φ, Ψ, W) come from a Taylor series at ‖AΔ‖ ≤ ½ and exact doubling formulas above it
 //    (scaling and squaring, Φ and Ψ in extended precision), for step lengths Δ_ℓ = Δ₀ 2^ℓ.
 //  * Sign-aware quadrature with two-sided bounds on every interval I = [a, a+Δ]: with p the
 //    cubic Hermite interpolant of (h, h') at both ends and κ ≥ sup_I |h⁗|,
@@ -51,12 +51,12 @@ struct L1NormResult {
   double upper = 0.0;  ///< certified upper bound of ‖H‖_L1
   Eigen::VectorXd row_norms, row_lower, row_upper;  ///< per output i (including |D_ij|)
   Eigen::MatrixXd entry_lower, entry_upper;         ///< per entry (i, j) (including |D_ij|)
-  double horizon_s = 0.0;      ///< time T where the march stopped (tail bounded beyond it)
-  double decay_rate = 0.0;     ///< certified α in ‖e^{At}x‖_P ≤ e^{−αt}‖x‖_P  [1/s]
-  long steps = 0;              ///< exact-exponential steps, including bisection sub-steps
+  double horizon_s = 0.0;   ///< time T where the march stopped (tail bounded beyond it)
+  double decay_rate = 0.0;  ///< certified α in ‖e^{At}x‖_P ≤ e^{−αt}‖x‖_P  [1/s]
+  long steps = 0;           ///< exact-exponential steps, including bisection sub-steps
   long sign_change_intervals = 0;  ///< leaf intervals where the sign could not be certified
   int passes = 0;
-  bool converged = false;      ///< upper − lower ≤ relative_tolerance · value
+  bool converged = false;  ///< upper − lower ≤ relative_tolerance · value
 };
 
 /// Throws l1andi::Error("A", "L1 norm is infinite: A has an eigenvalue with real part ≥ 0 …")

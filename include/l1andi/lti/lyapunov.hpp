@@ -5,8 +5,8 @@
 // 1972; complex variant as in Golub & Van Loan, "Matrix Computations", §7.6.3). With Y = Uᴴ P U and
 // Q̃ = Uᴴ Q U the equation becomes Tᴴ Y + Y T = −Q̃ with Tᴴ lower triangular, solved entry by entry:
 //   Y_ij (conj T_ii + T_jj) = −Q̃_ij − Σ_{k<i} conj(T_ki) Y_kj − Σ_{k<j} Y_ik T_kj.
-// The solution is unique iff λ_i + conj(λ_j) ≠ 0 for all eigenvalue pairs of A (true for Hurwitz A).
-// The dual (controllability) form A P + P Aᵀ = −Q is the same equation for Aᵀ.
+// The solution is unique iff λ_i + conj(λ_j) ≠ 0 for all eigenvalue pairs of A (true for Hurwitz
+// A). The dual (controllability) form A P + P Aᵀ = −Q is the same equation for Aᵀ.
 
 #include <Eigen/Core>
 

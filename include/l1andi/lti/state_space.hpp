@@ -2,9 +2,8 @@
 // Continuous-time LTI systems  ẋ = A x + B u,  y = C x + D u  (time in seconds).
 // H(s) = D + C (sI − A)⁻¹ B.  A system may have zero states (pure feedthrough).
 
-#include <complex>
-
 #include <Eigen/Core>
+#include <complex>
 
 namespace l1andi::lti {
 

@@ -1,9 +1,8 @@
 #pragma once
 // JSON forms of result types, and atomic output files. Keys carry units where they have one.
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "l1andi/airframe/linearise.hpp"
 #include "l1andi/airframe/trim.hpp"
