@@ -217,6 +217,12 @@ Design read_design(const std::string& path, const std::vector<Override>& overrid
     }
   }
   d.actuator_set = doc.at("actuators").at("set").get<std::string>();
+  d.actuator_channels = doc.at("actuators").value("channels", nlohmann::json::object());
+  try {
+    (void)actuator_set(d, 2);  // limits consistent (min < max), names the channel otherwise
+  } catch (const Error& e) {
+    throw InputError(path, "/actuators/channels/" + e.subject(), e.what());
+  }
   return d;
 }
 
@@ -234,8 +240,21 @@ airframe::MassProperties mass_properties(const Design& d, const airframe::Airfra
 }
 
 airframe::ActuatorSet actuator_set(const Design& d, int engines) {
-  return d.actuator_set == "rcam" ? airframe::rcam_actuators(engines)
-                                  : airframe::paper_actuators(engines);
+  airframe::ActuatorSet set = d.actuator_set == "rcam" ? airframe::rcam_actuators(engines)
+                                                       : airframe::paper_actuators(engines);
+  for (airframe::ActuatorChannel& c : set.channels) {
+    if (!d.actuator_channels.contains(c.name)) continue;
+    const nlohmann::json& j = d.actuator_channels.at(c.name);
+    const bool throttle = c.name.rfind("throttle", 0) == 0;
+    const double scale = throttle ? 1.0 : kDegToRad;  // surfaces in deg in the file
+    c.bandwidth_rad_s = j.value("bandwidth_rad_s", c.bandwidth_rad_s);
+    if (j.contains("min")) c.min = j.at("min").get<double>() * scale;
+    if (j.contains("max")) c.max = j.at("max").get<double>() * scale;
+    if (j.contains("rate_limit")) c.rate_limit = j.at("rate_limit").get<double>() * scale;
+    c.confirmed = j.value("confirmed", c.confirmed);
+  }
+  set.validate();
+  return set;
 }
 
 airframe::TrimRequest trim_request(const Design& d, const airframe::AirframeModel& model) {

@@ -208,9 +208,10 @@ TEST(Projection, ContinuousFlowStaysInTheBoxWithoutTheClamp) {
        {Eigen::Vector3d(1.0, 1.0, 1.0), Eigen::Vector3d(-1.0, -1.0, -1.0),
         Eigen::Vector3d(1.0, -1.0, 1.0)}) {
     // Start at the inner-box edge on the side y points to.
-    Eigen::Vector3d theta =
-        at_normalised(b, (1.0 - b.boundary_layer) * y.cwiseSign());
-    const auto rate = [&](const Eigen::Vector3d& t) { return Eigen::Vector3d(gamma * project(t, y, b)); };
+    Eigen::Vector3d theta = at_normalised(b, (1.0 - b.boundary_layer) * y.cwiseSign());
+    const auto rate = [&](const Eigen::Vector3d& t) {
+      return Eigen::Vector3d(gamma * project(t, y, b));
+    };
     for (int n = 0; n < 5000; ++n) {  // 5 s: ≥ 17 time constants of the slowest component
       const Eigen::Vector3d k1 = rate(theta);
       const Eigen::Vector3d k2 = rate(theta + 0.5 * dt * k1);

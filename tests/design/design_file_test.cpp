@@ -593,13 +593,31 @@ TEST_F(DesignFile, ActuatorSetPaperHasThePapersAileronLimit) {
 }
 
 TEST_F(DesignFile, ActuatorSetRcamHasRcamsTailplaneLimit) {
-  const Design d = read_design(kCruisePath, {parse_override("/actuators/set=rcam")});
+  // The shipped file lists the paper set's values per channel; without them the rcam set is pure.
+  const Design d = read_design(
+      kCruisePath, {parse_override("/actuators/set=rcam"), parse_override("/actuators/channels={}")});
   const airframe::ActuatorSet a = actuator_set(d, 2);
   EXPECT_EQ(a.name, "rcam");
   ASSERT_EQ(a.channels.size(), 5u);
   // airframes.md §1.9: tailplane −25° … +10°.
   EXPECT_NEAR(a.channels[1].min, -25.0 * std::numbers::pi / 180.0, kRoundTol);
   EXPECT_NEAR(a.channels[1].max, 10.0 * std::numbers::pi / 180.0, kRoundTol);
+}
+
+TEST_F(DesignFile, ActuatorChannelsReplaceTheSetsValuesInDegrees) {
+  // /actuators/channels/rudder/min = -12 (deg) replaces the paper set's −30°.
+  const Design d = read_design(kCruisePath, {parse_override("/actuators/channels/rudder/min=-12")});
+  const airframe::ActuatorSet a = actuator_set(d, 2);
+  EXPECT_NEAR(a.channels[2].min, -12.0 * std::numbers::pi / 180.0, kRoundTol);
+  EXPECT_NEAR(a.channels[2].max, 30.0 * std::numbers::pi / 180.0, kRoundTol);
+  EXPECT_FALSE(a.channels[3].confirmed);  // the shipped throttle rate is marked unverified
+}
+
+TEST_F(DesignFile, InconsistentActuatorLimitsNameTheChannel) {
+  const InputError e = catch_input_error([&] {
+    (void)read_design(kCruisePath, {parse_override("/actuators/channels/rudder/min=40")});
+  });
+  EXPECT_EQ(e.pointer(), "/actuators/channels/rudder");
 }
 
 // ---- The schema and its generated documentation ------------------------------------------------

@@ -44,6 +44,7 @@ struct Design {
   FlightCondition flight;
   CgConfig cg;
   std::string actuator_set = "paper";
+  nlohmann::json actuator_channels = nlohmann::json::object();  ///< per-channel replacements
   nlohmann::json document;  ///< the validated document, overrides applied
 };
 
