@@ -86,6 +86,10 @@ void RateControllerParams::validate() const {
     throw Error("Q", "Q must be symmetric positive definite");
   }
   require_box(lambda_box, Eigen::Vector3d::Ones(), "lambda_box");
+  if (!(lambda_box.lower.minCoeff() > 0.0)) {
+    // NOTES §1: λmin > 0, so that G λ̂ stays invertible and u_ad = −λ̂⁻¹(…) finite.
+    throw Error("lambda_box", "lambda_box lower bounds must be > 0 (lambda_min > 0)");
+  }
   require_box(theta_box, Eigen::Vector3d::Zero(), "theta_box");
   require_box(sigma_box, Eigen::Vector3d::Zero(), "sigma_box");
   if (kind == ControllerKind::l1 || kind == ControllerKind::mrac) {

@@ -763,11 +763,6 @@ TEST(RateControllerParams, RejectsBoxesNotContainingTheNominalValues) {
 }
 
 TEST(RateControllerParams, RejectsLambdaBoxReachingZero) {
-  GTEST_SKIP() << "BUG: validate() accepts a lambda_box whose lower bound is <= 0. NOTES §1 "
-                  "requires λmin > 0 (the NDI law (12) inverts Gλ̂; ANDI/MRAC divide by λ̂, and "
-                  "the source comment 'λ̂ ≥ box lower > 0' is not enforced). Observed with "
-                  "lambda_box.lower = 0 and σ = ±500: the clamp of project_step puts λ̂ exactly "
-                  "at 0 and ANDI and MRAC return u = inf at the third sample.";
   for (double lower : {0.0, -0.5}) {
     RateControllerParams p = params(ControllerKind::andi);
     p.lambda_box.lower = Vector3d(0.2, lower, 0.2);
