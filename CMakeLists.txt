@@ -73,6 +73,11 @@ add_library(l1andi_control
   src/control/rate_controller.cpp)
 target_link_libraries(l1andi_control PUBLIC l1andi_core)
 
+# Closed-loop simulation (plant + actuators + sampled controller, events, divergence detection).
+add_library(l1andi_sim
+  src/sim/closed_loop.cpp)
+target_link_libraries(l1andi_sim PUBLIC l1andi_airframe l1andi_control)
+
 # The `design` layer: JSON ⇄ typed inputs with JSON-pointer errors. Only it (and cli) read JSON.
 # The design schema is compiled into the program (one source of truth, see design_file.hpp).
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS designs/schema/design.schema.json)

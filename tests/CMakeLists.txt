@@ -43,6 +43,10 @@ l1andi_add_test(control_tests
   control/rate_controller_test.cpp)
 target_link_libraries(control_tests PRIVATE l1andi_control)
 
+l1andi_add_test(sim_tests
+  sim/closed_loop_test.cpp)
+target_link_libraries(sim_tests PRIVATE l1andi_sim)
+
 l1andi_add_test(design_tests
   design/json_input_test.cpp
   design/design_file_test.cpp)
