@@ -70,7 +70,8 @@ target_link_libraries(l1andi_airframe PUBLIC l1andi_core PRIVATE PkgConfig::IPOP
 # airframes or files: the simulation supplies the nominal model f1, G1 each sample.
 add_library(l1andi_control
   src/control/projection.cpp
-  src/control/rate_controller.cpp)
+  src/control/rate_controller.cpp
+  src/control/outer_loop.cpp)
 target_link_libraries(l1andi_control PUBLIC l1andi_core)
 
 # Closed-loop simulation (plant + actuators + sampled controller, events, divergence detection).

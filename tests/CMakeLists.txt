@@ -40,7 +40,8 @@ target_link_libraries(airframe_tests PRIVATE l1andi_airframe)
 
 l1andi_add_test(control_tests
   control/projection_test.cpp
-  control/rate_controller_test.cpp)
+  control/rate_controller_test.cpp
+  control/outer_loop_test.cpp)
 target_link_libraries(control_tests PRIVATE l1andi_control)
 
 l1andi_add_test(sim_tests
