@@ -7,3 +7,6 @@ target_compile_options(l1andi_bench PRIVATE ${L1ANDI_JSON_WARNING_FIXES})
 
 add_executable(l1andi_airframe_bench airframe_bench.cpp)
 target_link_libraries(l1andi_airframe_bench PRIVATE l1andi_airframe benchmark::benchmark)
+
+add_executable(l1andi_sim_bench sim_bench.cpp)
+target_link_libraries(l1andi_sim_bench PRIVATE l1andi_sim benchmark::benchmark)
