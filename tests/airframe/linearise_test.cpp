@@ -23,6 +23,7 @@
 #include "l1andi/airframe/actuators.hpp"
 #include "l1andi/airframe/rcam.hpp"
 #include "l1andi/airframe/trim.hpp"
+#include "support/airframe.hpp"
 
 namespace l1andi::airframe {
 namespace {
@@ -34,17 +35,9 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kChord_m = 6.6;  // c̄, airframes.md §1.3
 
-double half_unit(int decimals) { return 0.5 * std::pow(10.0, -decimals); }
-
-RcamModel model_with(MomentTransfer transfer) {
-  RcamOptions options;
-  options.transfer = transfer;
-  return RcamModel(options);
-}
-
-const char* transfer_name(MomentTransfer t) {
-  return t == MomentTransfer::public_form ? "public" : "consistent";
-}
+using l1andi::testing::half_unit;
+using l1andi::testing::model_with;
+using l1andi::testing::transfer_name;
 
 MassProperties mass_with_offset(const AirframeModel& model, const Vec3& cg_offset_m) {
   MassProperties mp = model.nominal_mass_properties();

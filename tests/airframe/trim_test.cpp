@@ -29,6 +29,7 @@
 #include "l1andi/airframe/rcam.hpp"
 #include "l1andi/airframe/rigid_body.hpp"
 #include "l1andi/core/error.hpp"
+#include "support/airframe.hpp"
 #include "support/testing.hpp"
 
 namespace l1andi::airframe {
@@ -49,17 +50,9 @@ enum Unknown { kAlpha = 0, kBeta, kPhi, kTheta, kAileron, kElevator, kRudder, kT
 // with a difference Jacobian: a few ε times the O(1) unknowns; measured exactly 0 or ≤ 1e-16.
 constexpr double kSymmetryZero = 1e-12;
 
-double half_unit(int decimals) { return 0.5 * std::pow(10.0, -decimals); }
-
-RcamModel model_with(MomentTransfer transfer) {
-  RcamOptions options;
-  options.transfer = transfer;
-  return RcamModel(options);
-}
-
-const char* transfer_name(MomentTransfer t) {
-  return t == MomentTransfer::public_form ? "public" : "consistent";
-}
+using l1andi::testing::half_unit;
+using l1andi::testing::model_with;
+using l1andi::testing::transfer_name;
 
 // The limits of the brief: the paper's actuator set and RCAM's stall at 18° (its CL maximum).
 TrimLimits paper_limits() { return TrimLimits::from(paper_actuators(2), 18.0 * kDeg); }
