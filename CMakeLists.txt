@@ -76,7 +76,9 @@ target_link_libraries(l1andi_control PUBLIC l1andi_core)
 
 # Closed-loop simulation (plant + actuators + sampled controller, events, divergence detection).
 add_library(l1andi_sim
-  src/sim/closed_loop.cpp)
+  src/sim/closed_loop.cpp
+  src/sim/commands.cpp
+  src/sim/metrics.cpp)
 target_link_libraries(l1andi_sim PUBLIC l1andi_airframe l1andi_control)
 
 # The `design` layer: JSON ⇄ typed inputs with JSON-pointer errors. Only it (and cli) read JSON.

@@ -45,7 +45,9 @@ l1andi_add_test(control_tests
 target_link_libraries(control_tests PRIVATE l1andi_control)
 
 l1andi_add_test(sim_tests
-  sim/closed_loop_test.cpp)
+  sim/closed_loop_test.cpp
+  sim/commands_test.cpp
+  sim/metrics_test.cpp)
 target_link_libraries(sim_tests PRIVATE l1andi_sim)
 
 l1andi_add_test(design_tests

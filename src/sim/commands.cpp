@@ -1,0 +1,51 @@
+#include "l1andi/sim/commands.hpp"
+
+#include <algorithm>
+
+#include "l1andi/core/error.hpp"
+
+namespace l1andi::sim {
+namespace {
+
+// 0 before t0, 1 after t0 + edge, linear in between (a sharp step for edge = 0).
+double smooth_step(double t, double t0, double edge) {
+  if (edge <= 0.0) return t >= t0 ? 1.0 : 0.0;
+  return std::clamp((t - t0) / edge, 0.0, 1.0);
+}
+
+}  // namespace
+
+Eigen::Vector3d command_at(const std::vector<CommandSegment>& segments, double t) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const CommandSegment& s : segments) {
+    if (s.channel < 0 || s.channel > 2) {
+      throw Error("commands",
+                  "command channel must be 0, 1 or 2, got " + std::to_string(s.channel));
+    }
+    if (!(s.duration_s >= 0.0) || !(s.edge_s >= 0.0)) {
+      throw Error("commands", "command durations must be >= 0");
+    }
+    double v = 0.0;
+    switch (s.shape) {
+      case CommandSegment::Shape::step:
+        v = smooth_step(t, s.start_s, s.edge_s);
+        break;
+      case CommandSegment::Shape::doublet: {
+        const double t1 = s.start_s + s.duration_s, t2 = t1 + s.duration_s;
+        // +1 on [start, t1], −1 on [t1, t2], 0 after; edges centred so each half keeps its area.
+        v = smooth_step(t, s.start_s, s.edge_s) -
+            2.0 * smooth_step(t, t1 - 0.5 * s.edge_s, s.edge_s) +
+            smooth_step(t, t2 - s.edge_s, s.edge_s);
+        break;
+      }
+      case CommandSegment::Shape::ramp:
+        v = s.duration_s > 0.0 ? std::clamp((t - s.start_s) / s.duration_s, 0.0, 1.0)
+                               : (t >= s.start_s ? 1.0 : 0.0);
+        break;
+    }
+    c(s.channel) += s.amplitude * v;
+  }
+  return c;
+}
+
+}  // namespace l1andi::sim
