@@ -32,10 +32,12 @@ Eigen::Vector3d command_at(const std::vector<CommandSegment>& segments, double t
         break;
       case CommandSegment::Shape::doublet: {
         const double t1 = s.start_s + s.duration_s, t2 = t1 + s.duration_s;
-        // +1 on [start, t1], −1 on [t1, t2], 0 after; edges centred so each half keeps its area.
-        v = smooth_step(t, s.start_s, s.edge_s) -
-            2.0 * smooth_step(t, t1 - 0.5 * s.edge_s, s.edge_s) +
-            smooth_step(t, t2 - s.edge_s, s.edge_s);
+        // +1 on [start, t1], −1 on [t1, t2], 0 after; every edge is centred on its switching
+        // time (the first begins edge/2 early): the net area is 0 and each half's is
+        // A·(duration − edge/4), the middle edge taking A·edge/4 from each.
+        const double e = s.edge_s, h = 0.5 * s.edge_s;
+        v = smooth_step(t, s.start_s - h, e) - 2.0 * smooth_step(t, t1 - h, e) +
+            smooth_step(t, t2 - h, e);
         break;
       }
       case CommandSegment::Shape::ramp:
