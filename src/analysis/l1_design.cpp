@@ -143,6 +143,25 @@ L1DesignAnalysis analyse_l1_design(const L1DesignInputs& in, double relative_tol
   r.c_phi_inv_over_lambda = NormEnclosure::of(
       lti::l1_norm(lti::scaled(c_phi_inv_system(in.A_m, in.G, a), 1.0 / in.lambda_min), opt));
 
+  constexpr int kScanPoints = 9;
+  for (int k = 0; k < kScanPoints; ++k) {
+    const double lam = in.lambda_min + (1.0 - in.lambda_min) * k / (kScanPoints - 1);
+    const double a_k = lam * in.K_D;
+    const double h1_k = lti::l1_norm(h1_system(in.A_m, in.G, a_k), opt).value;
+    const double cp_k =
+        lti::l1_norm(lti::scaled(c_phi_inv_system(in.A_m, in.G, a_k), 1.0 / lam), opt).value;
+    LambdaScan& sc = r.lambda_scan;
+    sc.lambda.push_back(lam);
+    sc.h1_l1_norm.push_back(h1_k);
+    sc.c_phi_inv_over_lambda_l1_norm.push_back(cp_k);
+    if (h1_k > sc.h1_worst) sc.h1_worst = h1_k, sc.h1_worst_lambda = lam;
+    if (cp_k > sc.c_phi_inv_over_lambda_worst) {
+      sc.c_phi_inv_over_lambda_worst = cp_k;
+      sc.c_phi_inv_over_lambda_worst_lambda = lam;
+    }
+    if (in.lambda_min == 1.0) break;  // a single point
+  }
+
   r.mimo = performance(r, r.Theta_mimo, in.theta_b, in.Gamma);
   r.paper = performance(r, r.Theta_paper, in.theta_b, in.Gamma);
   return r;

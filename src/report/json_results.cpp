@@ -108,6 +108,15 @@ nlohmann::json l1_design_json(const analysis::L1DesignAnalysis& a, double relati
   j["gamma2_paper"] = optional_number(a.paper.gamma2);
   j["bound42_x_paper"] = optional_number(a.paper.bound42_x);
   j["bound42_u_paper"] = optional_number(a.paper.bound42_u);
+  const analysis::LambdaScan& sc = a.lambda_scan;
+  j["lambda_scan"] = {
+      {"lambda", sc.lambda},
+      {"h1_l1_norm", sc.h1_l1_norm},
+      {"c_phi_inv_over_lambda_l1_norm", sc.c_phi_inv_over_lambda_l1_norm},
+      {"h1_worst", sc.h1_worst},
+      {"h1_worst_lambda", sc.h1_worst_lambda},
+      {"c_phi_inv_over_lambda_worst", sc.c_phi_inv_over_lambda_worst},
+      {"c_phi_inv_over_lambda_worst_lambda", sc.c_phi_inv_over_lambda_worst_lambda}};
   j["relative_tolerance"] = relative_tolerance;
   return j;
 }

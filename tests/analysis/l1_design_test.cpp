@@ -466,3 +466,45 @@ TEST(L1DesignCondition, VerdictIsTakenOnTheCertifiedUpperBound) {
 
 }  // namespace
 }  // namespace l1andi::analysis
+
+namespace l1andi::analysis {
+namespace {
+
+// The λ scan against the closed form of a diagonal design (NOTES §4): per channel
+// C(s)Φ⁻¹(s)/λ = K_D (s + ω_i)/(g_i (s + λK_D)), whose L1 norm is (K_D + |ω_i/λ − K_D|)/|g_i|
+// (feedthrough K_D/|g_i| plus the first-order part K_D|ω_i − λK_D|/(λK_D|g_i|)). With ω = 3 < λK_D
+// the norm grows with λ, so the worst case is λ = 1, not λmin. Tolerance: the norms' 1e-9.
+TEST(LambdaScan, MatchesTheDiagonalClosedFormAndFindsTheWorstLambda) {
+  L1DesignInputs in;
+  in.A_m = Eigen::Vector3d(-5.0, -5.0, -3.0).asDiagonal();
+  in.G = Eigen::Vector3d(-0.8, -2.4, -0.33).asDiagonal();
+  in.K_D = 20.0;
+  in.lambda_min = 0.5;
+  in.Gamma = 400.0;
+  in.Q = Eigen::Vector3d(2.0, 5.0, 10.0).asDiagonal();
+  in.theta_b = 0.5;
+  in.sigma_b = 0.3;
+  in.d_theta = 0.1;
+  in.d_sigma = 0.5;
+  const L1DesignAnalysis a = analyse_l1_design(in);
+  const LambdaScan& sc = a.lambda_scan;
+  ASSERT_EQ(sc.lambda.size(), 9u);
+  EXPECT_EQ(sc.lambda.front(), 0.5);
+  EXPECT_EQ(sc.lambda.back(), 1.0);
+  for (std::size_t k = 0; k < sc.lambda.size(); ++k) {
+    const double lam = sc.lambda[k];
+    double expected = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const double w = -in.A_m(i, i), g = std::abs(in.G(i, i));
+      expected = std::max(expected, (in.K_D + std::abs(w / lam - in.K_D)) / g);
+    }
+    EXPECT_NEAR(sc.c_phi_inv_over_lambda_l1_norm[k], expected, 1e-9 * expected) << "lambda " << lam;
+  }
+  EXPECT_EQ(sc.c_phi_inv_over_lambda_worst_lambda, 1.0);
+  // The first scan point is the reported λ_w = λmin value.
+  EXPECT_DOUBLE_EQ(sc.c_phi_inv_over_lambda_l1_norm.front(), a.c_phi_inv_over_lambda.value);
+  EXPECT_DOUBLE_EQ(sc.h1_l1_norm.front(), a.h1.value);
+}
+
+}  // namespace
+}  // namespace l1andi::analysis

@@ -22,6 +22,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <vector>
 
 #include "l1andi/lti/l1_norm.hpp"
 #include "l1andi/lti/lyapunov.hpp"
@@ -51,6 +52,16 @@ struct PerformanceBounds {
   std::optional<double> gamma1, gamma2, bound42_x, bound42_u;
 };
 
+/// ‖H1‖ and ‖CΦ⁻¹/λ‖ on a grid of effectiveness values λ ∈ [λmin, 1] (uniform, 9 points). The
+/// issue fixes λ_w = λmin for the reported quantities; ‖CΦ⁻¹/λ‖ is not monotone in λ (for
+/// diagonal A_m, G per channel (K_D + |ω_i/λ − K_D|)/|g_i|, increasing in λ where ω_i < λK_D), so
+/// the scan shows whether λmin is the worst case (NOTES §5 asks for the worst over [λmin, 1]).
+struct LambdaScan {
+  std::vector<double> lambda, h1_l1_norm, c_phi_inv_over_lambda_l1_norm;
+  double h1_worst = 0.0, c_phi_inv_over_lambda_worst = 0.0;
+  double h1_worst_lambda = 0.0, c_phi_inv_over_lambda_worst_lambda = 0.0;
+};
+
 struct L1DesignAnalysis {
   Eigen::Index channels = 0;
   double lambda_worst = 0.0;           ///< λ_w = λmin
@@ -65,6 +76,7 @@ struct L1DesignAnalysis {
   double bound35 = 0.0, bound35_paper = 0.0;
   NormEnclosure c, c_over_lambda, c_phi_inv_over_lambda;
   PerformanceBounds mimo, paper;  ///< with Θ_mimo and with Θ_paper
+  LambdaScan lambda_scan;         ///< the λ-dependent norms over [λmin, 1]
 };
 
 /// Validates the inputs (throws l1andi::Error whose subject is the field name: "A_m", "G",
