@@ -20,6 +20,7 @@
 #include "l1andi/airframe/rcam.hpp"
 #include "l1andi/design/json_input.hpp"
 #include "support/temp_dir.hpp"
+#include "support/design.hpp"
 
 namespace l1andi::design {
 namespace {
@@ -53,17 +54,7 @@ Mat3 rcam_inertia_per_mass_m2() {
   return J;
 }
 
-// Runs f, expects InputError, returns it for further checks.
-template <class F>
-InputError catch_input_error(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return InputError("", "", "");
-}
+using l1andi::testing::catch_input_error;
 
 // Each test gets its own folder for the design files it writes.
 class DesignFile : public l1andi::testing::TempDirTest {

@@ -15,6 +15,7 @@
 #include "l1andi/core/error.hpp"
 #include "l1andi/design/lti_files.hpp"
 #include "support/temp_dir.hpp"
+#include "support/design.hpp"
 
 namespace l1andi::design {
 namespace {
@@ -25,17 +26,7 @@ using nlohmann::json;
 // Each test gets its own folder under the system temporary directory, removed afterwards.
 class JsonFiles : public l1andi::testing::TempDirTest {};
 
-// Runs f, expects InputError, returns it for further checks.
-template <class F>
-InputError catch_input_error(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return InputError("", "", "");
-}
+using l1andi::testing::catch_input_error;
 
 constexpr const char* kFile = "input.json";  // a label: ObjectReader never opens it
 
