@@ -226,7 +226,6 @@ struct Interval {
 
 // Everything a pass needs, computed once per call of l1_norm.
 struct Problem {
-  const Eigen::MatrixXd& A;
   const Eigen::MatrixXd& C;
   Eigen::MatrixXd CA;           // C A: the derivative h' = C A x
   Eigen::MatrixXd A4;           // A⁴, for the interpolation remainder
@@ -327,7 +326,6 @@ struct PassResult {
   Eigen::MatrixXd rounding;
   double horizon = 0.0;
   long steps = 0, leaves = 0, uncertified = 0;
-  bool truncated = false;
   bool exhausted = false;  // max_steps reached
 };
 
@@ -373,7 +371,6 @@ PassResult run_pass(Problem& pb, const Eigen::MatrixXd& B, const Eigen::MatrixXd
         out.upper(i, j) += r.upper;
         out.leaves += r.leaves - 1;
         out.uncertified += r.uncertified;
-        out.truncated = out.truncated || r.truncated;
         most_leaves = std::max(most_leaves, r.leaves);
       }
     }
@@ -519,8 +516,7 @@ L1NormResult l1_norm_scaled(const StateSpace& sys, const L1NormOptions& options)
   const double anorm = A.cwiseAbs().rowwise().sum().maxCoeff();  // ‖A‖_∞ ≥ spectral radius
   const Eigen::MatrixXd A2 = A * A;
   const Eigen::MatrixXd CAinv = A.transpose().partialPivLu().solve(C.transpose()).transpose();
-  Problem pb{A,
-             C,
+  Problem pb{C,
              C * A,
              A2 * A2,
              CAinv,
