@@ -44,10 +44,10 @@ Eigen::MatrixXcd StateSpace::evaluate(std::complex<double> s) const {
   Eigen::MatrixXcd M = -A_.cast<std::complex<double>>();
   M.diagonal().array() += s;
   Eigen::PartialPivLU<Eigen::MatrixXcd> lu(M);
-  // A (numerically) singular sI − A: the response is unbounded at this s.
+  // A (numerically) singular sI − A: a pivot at rounding level relative to the matrix (a
+  // determinant test would underflow for badly scaled A). The response is unbounded at this s.
   const double scale = M.cwiseAbs().maxCoeff();
-  if (!(std::abs(lu.determinant()) > 0.0) ||
-      lu.matrixLU().diagonal().cwiseAbs().minCoeff() <= 1e-14 * (scale > 0 ? scale : 1.0)) {
+  if (!(lu.matrixLU().diagonal().cwiseAbs().minCoeff() > 1e-14 * (scale > 0 ? scale : 1.0))) {
     throw Error("A", "sI - A is singular at s = (" + std::to_string(s.real()) + ", " +
                          std::to_string(s.imag()) + "): s is an eigenvalue of A");
   }
