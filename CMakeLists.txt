@@ -92,7 +92,7 @@ add_library(l1andi_design
   src/design/json_input.cpp
   src/design/lti_files.cpp
   src/design/design_file.cpp)
-target_link_libraries(l1andi_design PUBLIC l1andi_analysis l1andi_airframe nlohmann_json::nlohmann_json
+target_link_libraries(l1andi_design PUBLIC l1andi_analysis l1andi_airframe l1andi_control nlohmann_json::nlohmann_json
                       PRIVATE valijson)
 
 # The `report` layer: JSON results and atomic output files. Only it writes documents.

@@ -216,6 +216,52 @@ Design read_design(const std::string& path, const std::vector<Override>& overrid
                            std::to_string(d.cg.envelope_min_m(k)) + ")");
     }
   }
+  if (doc.contains("controller")) {
+    const nlohmann::json& ctl = doc.at("controller");
+    control::RateControllerParams& rp = d.rate_controller;
+    if (ctl.contains("rate")) {
+      const nlohmann::json& r = ctl.at("rate");
+      if (r.contains("omega_rad_s")) rp.omega_rad_s = vec3(r.at("omega_rad_s"));
+      rp.K_D = r.value("K_D", rp.K_D);
+      rp.Gamma = r.value("Gamma", rp.Gamma);
+      if (r.contains("Q_diag")) rp.Q = vec3(r.at("Q_diag")).asDiagonal();
+      const double eps = r.value("projection_boundary_layer", 0.1);
+      if (r.contains("lambda_box")) {
+        rp.lambda_box = {Eigen::Vector3d::Constant(r.at("lambda_box").at(0).get<double>()),
+                         Eigen::Vector3d::Constant(r.at("lambda_box").at(1).get<double>()), eps};
+      }
+      const double tb = r.value("theta_box_abs", rp.theta_box.upper(0));
+      const double sb = r.value("sigma_box_abs", rp.sigma_box.upper(0));
+      rp.theta_box = {Eigen::Vector3d::Constant(-tb), Eigen::Vector3d::Constant(tb), eps};
+      rp.sigma_box = {Eigen::Vector3d::Constant(-sb), Eigen::Vector3d::Constant(sb), eps};
+      rp.lambda_box.boundary_layer = eps;
+      d.controller_sample_time_s = r.value("sample_time_s", d.controller_sample_time_s);
+    }
+    if (ctl.contains("outer")) {
+      const nlohmann::json& o = ctl.at("outer");
+      if (o.contains("omega_rad_s")) d.outer_loop.omega_rad_s = vec3(o.at("omega_rad_s"));
+      if (o.contains("zeta")) d.outer_loop.zeta = vec3(o.at("zeta"));
+      if (o.contains("rate_limit_deg_s")) {
+        d.outer_loop.rate_limit_rad_s = vec3(o.at("rate_limit_deg_s")) * kDegToRad;
+      }
+    }
+    d.controller_rationale = ctl.value("rationale", std::string());
+    try {
+      rp.validate();
+    } catch (const Error& e) {
+      // Parameter names of RateControllerParams → keys of /controller/rate.
+      const std::string key = e.subject() == "Q"           ? "Q_diag"
+                              : e.subject() == "theta_box" ? "theta_box_abs"
+                              : e.subject() == "sigma_box" ? "sigma_box_abs"
+                                                           : e.subject();
+      throw InputError(path, "/controller/rate/" + key, e.what());
+    }
+    try {
+      d.outer_loop.validate();
+    } catch (const Error& e) {
+      throw InputError(path, "/controller/outer/" + e.subject(), e.what());
+    }
+  }
   d.actuator_set = doc.at("actuators").at("set").get<std::string>();
   d.actuator_channels = doc.at("actuators").value("channels", nlohmann::json::object());
   try {

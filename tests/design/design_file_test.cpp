@@ -691,3 +691,39 @@ TEST(DesignSchema, MarkdownHasOneRowPerProperty) {
 
 }  // namespace
 }  // namespace l1andi::design
+
+namespace {
+
+using l1andi::design::parse_override;
+using l1andi::design::read_design;
+
+// The shipped controller section: the paper's gains and the documented Table 1 choice.
+TEST(DesignController, ShippedDesignHasThePaperGains) {
+  const l1andi::design::Design d = read_design(kCruisePath);
+  const l1andi::control::RateControllerParams& p = d.rate_controller;
+  EXPECT_EQ(p.K_D, 20.0);
+  EXPECT_EQ(p.Gamma, 400.0);
+  EXPECT_EQ(p.Q.diagonal(), Eigen::Vector3d(2.0, 5.0, 10.0));
+  EXPECT_EQ(p.omega_rad_s, Eigen::Vector3d(5.0, 5.0, 3.0));
+  EXPECT_EQ(p.lambda_box.lower(0), 0.2);
+  EXPECT_EQ(p.theta_box.upper(2), 2.0);
+  EXPECT_EQ(p.sigma_box.lower(1), -5.0);
+  EXPECT_EQ(d.controller_sample_time_s, 0.001);
+  EXPECT_NEAR(d.outer_loop.rate_limit_rad_s(0), 30.0 * std::numbers::pi / 180.0, 1e-15);
+  EXPECT_FALSE(d.controller_rationale.empty());
+}
+
+// Semantic checks of the controller section name the design key.
+TEST(DesignController, InvalidControllerValuesNameTheirKey) {
+  const auto pointer_of = [](const std::string& set) {
+    return l1andi::testing::catch_input_error(
+               [&] { (void)read_design(kCruisePath, {parse_override(set)}); })
+        .pointer();
+  };
+  EXPECT_EQ(pointer_of("/controller/rate/lambda_box=[0,1.2]"), "/controller/rate/lambda_box");
+  EXPECT_EQ(pointer_of("/controller/rate/lambda_box=[1.1,1.2]"), "/controller/rate/lambda_box");
+  EXPECT_EQ(pointer_of("/controller/rate/K_D=-1"), "/controller/rate/K_D");
+  EXPECT_EQ(pointer_of("/controller/outer/zeta=[0.8,0,0.8]"), "/controller/outer/zeta");
+}
+
+}  // namespace

@@ -14,6 +14,8 @@
 #include "l1andi/airframe/actuators.hpp"
 #include "l1andi/airframe/rcam.hpp"
 #include "l1andi/airframe/trim.hpp"
+#include "l1andi/control/outer_loop.hpp"
+#include "l1andi/control/rate_controller.hpp"
 #include "l1andi/core/types.hpp"
 
 namespace l1andi::design {
@@ -45,6 +47,10 @@ struct Design {
   CgConfig cg;
   std::string actuator_set = "paper";
   nlohmann::json actuator_channels = nlohmann::json::object();  ///< per-channel replacements
+  control::RateControllerParams rate_controller;  ///< kind l1andi; the defaults if absent
+  double controller_sample_time_s = 1e-3;
+  control::OuterLoopParams outer_loop;
+  std::string controller_rationale;
   nlohmann::json document;  ///< the validated document, overrides applied
 };
 
