@@ -692,10 +692,8 @@ TEST(DesignSchema, MarkdownHasOneRowPerProperty) {
 }  // namespace
 }  // namespace l1andi::design
 
+namespace l1andi::design {
 namespace {
-
-using l1andi::design::parse_override;
-using l1andi::design::read_design;
 
 // The shipped controller section: the paper's gains and the documented Table 1 choice.
 TEST(DesignController, ShippedDesignHasThePaperGains) {
@@ -727,3 +725,4 @@ TEST(DesignController, InvalidControllerValuesNameTheirKey) {
 }
 
 }  // namespace
+}  // namespace l1andi::design
