@@ -29,13 +29,23 @@ RateDynamics nominal_rate_dynamics(const AirframeModel& model, const MassPropert
   MassProperties m = nominal;
   m.cg_offset_m.setZero();
   RateDynamics rd;
-  for (int k = 0; k < 3; ++k) {
-    const double h = step_for(u.surfaces_rad(k));
-    const StateVector xp = plant_derivative(model, m, x, with_input(u, k, h));
-    const StateVector xm = plant_derivative(model, m, x, with_input(u, k, -h));
-    rd.G1.col(k) = (xp.segment<3>(state_index::p) - xm.segment<3>(state_index::p)) / (2 * h);
+  const Vec3 base = plant_derivative(model, m, x, u).segment<3>(state_index::p);
+  if (model.moments_affine_in_surfaces()) {
+    // Exact for an affine model: one unit-deflection difference per surface (a model property,
+    // not an approximation; the sampled controller calls this every sample).
+    for (int k = 0; k < 3; ++k) {
+      rd.G1.col(k) =
+          plant_derivative(model, m, x, with_input(u, k, 1.0)).segment<3>(state_index::p) - base;
+    }
+  } else {
+    for (int k = 0; k < 3; ++k) {
+      const double h = step_for(u.surfaces_rad(k));
+      const StateVector xp = plant_derivative(model, m, x, with_input(u, k, h));
+      const StateVector xm = plant_derivative(model, m, x, with_input(u, k, -h));
+      rd.G1.col(k) = (xp.segment<3>(state_index::p) - xm.segment<3>(state_index::p)) / (2 * h);
+    }
   }
-  rd.f1 = plant_derivative(model, m, x, u).segment<3>(state_index::p) - rd.G1 * u.surfaces_rad;
+  rd.f1 = base - rd.G1 * u.surfaces_rad;
   return rd;
 }
 

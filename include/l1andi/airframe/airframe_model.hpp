@@ -45,6 +45,11 @@ class AirframeModel {
   /// Mass and inertia about the nominal CG of the model's data (Δr = 0).
   virtual MassProperties nominal_mass_properties() const = 0;
 
+  /// True when the moment about O is affine in the surface deflections (then the rate dynamics
+  /// with Δr = 0 are exactly ω̇ = f1 + G1 δ and G1 follows from one evaluation per surface).
+  /// RCAM: true (airframes.md §1.6: ∂C_M/∂u is constant; tested). Table models: false.
+  virtual bool moments_affine_in_surfaces() const { return false; }
+
   /// Extra (engine) states, their derivative; none by default.
   virtual int engine_states() const { return 0; }
   virtual Eigen::VectorXd engine_state_derivative(const Eigen::VectorXd& /*engine_state*/,

@@ -35,6 +35,7 @@ class RcamModel final : public AirframeModel {
   int engines() const override { return 2; }
   std::string throttle_unit() const override { return "rad"; }
   double gravity_m_s2() const override { return 9.81; }
+  bool moments_affine_in_surfaces() const override { return true; }
   /// m = 120 000 kg, J_cg = m × [[40.07, 0, −2.0923], [0, 64, 0], [−2.0923, 0, 99.92]] m².
   MassProperties nominal_mass_properties() const override;
 
