@@ -11,10 +11,7 @@ namespace l1andi::lti {
 Eigen::VectorXd hankel_singular_values(const StateSpace& sys) {
   const Eigen::Index n = sys.states();
   if (n == 0) return Eigen::VectorXd(0);
-  if (!(spectral_abscissa(sys.A()) < 0.0)) {
-    throw Error("A",
-                "Hankel singular values are undefined: A has an eigenvalue with real part >= 0");
-  }
+  require_hurwitz(sys.A(), "Hankel singular values are undefined");
   // A W_c + W_c Aᵀ = −BBᵀ is the Lyapunov equation of Aᵀ.
   const Eigen::MatrixXd Wc =
       LyapunovSolver(sys.A().transpose()).solve(sys.B() * sys.B().transpose());

@@ -13,17 +13,6 @@
 namespace l1andi::lti {
 namespace {
 
-void require_hurwitz(const StateSpace& sys, const char* what) {
-  if (sys.states() == 0) return;
-  const double a = spectral_abscissa(sys.A());
-  if (!(a < 0.0)) {
-    std::ostringstream os;
-    os << what << " is infinite or undefined: A has an eigenvalue with real part >= 0"
-       << " (max Re(lambda) = " << a << ")";
-    throw Error("A", os.str());
-  }
-}
-
 struct Gains {
   double sigma = 0.0, entry = 0.0, row_sum = 0.0;
 };
@@ -41,7 +30,7 @@ Gains gains_of(const Eigen::MatrixXcd& H) {
 }  // namespace
 
 HinfResult hinf_norm(const StateSpace& sys) {
-  require_hurwitz(sys, "H-infinity norm");
+  if (sys.states() > 0) require_hurwitz(sys.A(), "H-infinity norm is infinite or undefined");
   HinfResult r;
   auto take = [&](double w, const Gains& g) {
     if (g.sigma > r.value) {

@@ -477,15 +477,7 @@ L1NormResult l1_norm_scaled(const StateSpace& sys, const L1NormOptions& options)
     res.value = std::clamp(res.row_norms(imax), res.lower, res.upper);
   };
 
-  if (n > 0) {
-    const double abscissa = spectral_abscissa(sys.A());
-    if (!(abscissa < 0.0)) {
-      std::ostringstream os;
-      os << "L1 norm is infinite: A has an eigenvalue with real part >= 0 (max Re(lambda) = "
-         << abscissa << ")";
-      throw Error("A", os.str());
-    }
-  }
+  const double abscissa = n > 0 ? require_hurwitz(sys.A(), "L1 norm is infinite") : 0.0;
   if (n == 0 || m == 0 || p == 0 || sys.B().isZero(0.0) || sys.C().isZero(0.0)) {
     finish(Eigen::MatrixXd::Zero(p, m), Eigen::MatrixXd::Zero(p, m));
     res.converged = true;
@@ -494,7 +486,6 @@ L1NormResult l1_norm_scaled(const StateSpace& sys, const L1NormOptions& options)
 
   const Eigen::MatrixXd& A = sys.A();
   const Eigen::MatrixXd& C = sys.C();
-  const double abscissa = spectral_abscissa(A);
   LyapunovSolver solver(A);
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
   Eigen::MatrixXd P = solver.solve(I);

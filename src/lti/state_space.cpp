@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <limits>
+#include <sstream>
 
 #include "l1andi/core/error.hpp"
 
@@ -113,6 +114,16 @@ StateSpace append(const StateSpace& a, const StateSpace& b) {
 
 StateSpace scaled(const StateSpace& sys, double k) {
   return StateSpace(sys.A(), sys.B(), k * sys.C(), k * sys.D());
+}
+
+double require_hurwitz(const Eigen::MatrixXd& A, const std::string& what) {
+  const double a = spectral_abscissa(A);
+  if (!(a < 0.0)) {
+    std::ostringstream os;
+    os << what << ": A has an eigenvalue with real part >= 0 (max Re(lambda) = " << a << ")";
+    throw Error("A", os.str());
+  }
+  return a;
 }
 
 double spectral_abscissa(const Eigen::MatrixXd& A) {

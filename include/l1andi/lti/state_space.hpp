@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <complex>
+#include <string>
 
 namespace l1andi::lti {
 
@@ -45,5 +46,9 @@ StateSpace scaled(const StateSpace& sys, double k);
 
 /// Largest real part of the eigenvalues of A (the spectral abscissa), −∞ for n = 0.
 double spectral_abscissa(const Eigen::MatrixXd& A);
+
+/// Returns the spectral abscissa of A; throws l1andi::Error("A", "<what>: A has an eigenvalue
+/// with real part >= 0 (max Re(lambda) = …)") unless it is negative (A Hurwitz).
+double require_hurwitz(const Eigen::MatrixXd& A, const std::string& what);
 
 }  // namespace l1andi::lti
