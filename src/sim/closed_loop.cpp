@@ -101,23 +101,23 @@ SimResult simulate_rate_loop(const airframe::AirframeModel& model,
   controller.reset();
   for (long k = 0; k <= steps; ++k) {
     const double t = k * h;
-    if (k % per_sample == 0) {
-      const airframe::Controls u_now = controls_of(z);
+    const bool sample = k % per_sample == 0, logged = k % std::max(1, c.log_every) == 0;
+    const Eigen::Vector3d xc = sample || logged ? command(t) : Eigen::Vector3d::Zero();
+    if (sample) {
       const airframe::RateDynamics rd =
-          airframe::nominal_rate_dynamics(model, nominal, z.head<12>(), u_now);
+          airframe::nominal_rate_dynamics(model, nominal, z.head<12>(), controls_of(z));
       control::RateInput in;
       in.omega_rad_s = z.segment<3>(si::p);
-      in.omega_cmd_rad_s = command(t);
+      in.omega_cmd_rad_s = xc;
       in.f1 = rd.f1;
       in.G1 = rd.G1;
-      cmd.head<3>() = controller.update(in, c.controller_dt_s);
-      if (c.ideal_actuators) z.segment<3>(12) = cmd.head<3>();
+      cmd.head<3>() = controller.update(in, c.controller_dt_s);  // ideal actuators: used as is
     }
-    if (k % std::max(1, c.log_every) == 0) {
+    if (logged) {
       LogSample ls;
       ls.t_s = t;
       ls.x = z.head<12>();
-      ls.omega_cmd_rad_s = command(t);
+      ls.omega_cmd_rad_s = xc;
       ls.surfaces_rad = controls_of(z).surfaces_rad;
       ls.surface_cmd_rad = cmd.head<3>();
       ls.signals = controller.signals();
