@@ -47,12 +47,14 @@ sim::SimConfig scenario_a() {
 
 void BM_ScenarioA_L1Andi_1kHz_20s(benchmark::State& state) {
   const Setup& s = setup();
-  control::RateControllerParams p;
-  control::RateController ctl(p);
+  sim::ClosedLoopSetup cl;
+  cl.model = &s.model;
+  cl.mass = cl.nominal = s.mass;
+  cl.trim = s.trim;
+  cl.actuators = s.actuators;
+  const sim::SimConfig config = scenario_a();
   for (auto _ : state) {
-    const sim::SimResult r = sim::simulate_rate_loop(
-        s.model, s.mass, s.mass, s.trim, s.actuators, ctl,
-        [](double) { return Eigen::Vector3d::Zero().eval(); }, scenario_a());
+    const sim::SimResult r = sim::simulate(cl, config);
     benchmark::DoNotOptimize(r.end_time_s);
   }
   state.counters["real_time_factor"] = benchmark::Counter(

@@ -112,11 +112,32 @@ void RateController::reset() {
   started_ = false;
 }
 
+Eigen::Vector3d RateController::adaptive_command(const Eigen::Vector3d& lambda_hat,
+                                                 const Eigen::Vector3d& eta_rest,
+                                                 const Eigen::Vector3d& u_l1) const {
+  if (!adaptive()) return Eigen::Vector3d::Zero();
+  if (filtered()) return u_l1;
+  return -eta_rest.cwiseQuotient(lambda_hat);  // ANDI, MRAC; λ̂ ≥ box lower > 0
+}
+
+Eigen::Vector3d RateController::baseline(const RateInput& in, const Eigen::Vector3d& lambda_hat,
+                                         bool& guarded) const {
+  const Eigen::Vector3d& x = in.omega_rad_s;
+  const Eigen::Vector3d& xc = in.omega_cmd_rad_s;
+  if (linear_baseline()) {
+    return p_.u_trim_rad + guarded_solve(p_.B_p, (A_m_ - p_.A_p) * x - A_m_ * xc, guarded);
+  }
+  const Eigen::Vector3d v_des = A_m_ * (x - xc);  // (14)
+  // NDI inverts G (λ̂ = I); the adaptive inversions invert G λ̂.
+  const Eigen::Matrix3d GL =
+      adaptive() ? Eigen::Matrix3d(in.G1 * lambda_hat.asDiagonal()) : in.G1;
+  return guarded_solve(GL, v_des - in.f1, guarded);  // (12), (8) for NDI
+}
+
 Eigen::Vector3d RateController::update(const RateInput& in, double dt) {
   if (!(dt > 0.0) || !std::isfinite(dt)) throw Error("dt", "controller sample time must be > 0");
   const Eigen::Vector3d& x = in.omega_rad_s;
-  const Eigen::Vector3d& xc = in.omega_cmd_rad_s;
-  const Eigen::Matrix3d& G = linear_baseline() ? p_.B_p : in.G1;
+  const Eigen::Matrix3d& G = input_matrix(in);
   RateSignals& s = signals_;
   if (!started_) {
     s.predictor = x;  // x̂(0) = x(0): the bound (25) assumes e(0) = 0 (NOTES §1)
@@ -133,31 +154,95 @@ Eigen::Vector3d RateController::update(const RateInput& in, double dt) {
     s.lambda_hat = project_step(s.lambda_hat, -y.cwiseProduct(u_prev), p_.Gamma, dt, p_.lambda_box);
     s.theta_hat = project_step(s.theta_hat, -y * nx, p_.Gamma, dt, p_.theta_box);
     s.sigma_hat = project_step(s.sigma_hat, -y, p_.Gamma, dt, p_.sigma_box);
-    const Eigen::Vector3d eta_hat_rest = s.theta_hat * nx + s.sigma_hat;
+    const Eigen::Vector3d eta_rest = s.theta_hat * nx + s.sigma_hat;
     if (filtered()) {
       // Low-pass filter (15) with D(s) = 1/s: u̇_L1 = −K_D(λ̂ u_L1 + θ̂‖x‖ + σ̂).
-      u_l1_ += dt * (-p_.K_D * (s.lambda_hat.cwiseProduct(u_l1_) + eta_hat_rest));
-      s.u_adaptive = u_l1_;
-    } else {
-      s.u_adaptive = -eta_hat_rest.cwiseQuotient(s.lambda_hat);  // λ̂ ≥ box lower > 0
+      u_l1_ += dt * (-p_.K_D * (s.lambda_hat.cwiseProduct(u_l1_) + eta_rest));
     }
+    s.u_adaptive = adaptive_command(s.lambda_hat, eta_rest, u_l1_);
     // Predictor (17).
-    s.predictor += dt * (A_m_ * s.predictor - A_m_ * xc +
-                         G * (s.lambda_hat.cwiseProduct(s.u_adaptive) + eta_hat_rest));
+    s.predictor += dt * (A_m_ * s.predictor - A_m_ * in.omega_cmd_rad_s +
+                         G * (s.lambda_hat.cwiseProduct(s.u_adaptive) + eta_rest));
   }
 
   bool guarded = false;
-  if (linear_baseline()) {
-    s.u_baseline = p_.u_trim_rad + guarded_solve(p_.B_p, (A_m_ - p_.A_p) * x - A_m_ * xc, guarded);
-  } else {
-    const Eigen::Vector3d v_des = A_m_ * (x - xc);  // (14)
-    // NDI inverts G (λ̂ = I); the adaptive inversions invert G λ̂.
-    const Eigen::Matrix3d GL = adaptive() ? Eigen::Matrix3d(G * s.lambda_hat.asDiagonal()) : G;
-    s.u_baseline = guarded_solve(GL, v_des - in.f1, guarded);  // (12), (8) for NDI
-  }
+  s.u_baseline = baseline(in, s.lambda_hat, guarded);
   s.inversion_guarded = guarded;
-  s.u = s.u_baseline + (adaptive() ? s.u_adaptive : Eigen::Vector3d::Zero());
+  s.u = s.u_baseline + s.u_adaptive;
   return s.u;
+}
+
+RateState RateController::initial_state(const Eigen::Vector3d& x0) const {
+  RateState z;
+  z << x0, Eigen::Vector3d::Ones(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+      Eigen::Vector3d::Zero();
+  return z;
+}
+
+RateState RateController::state() const {
+  RateState z;
+  z << signals_.predictor, signals_.lambda_hat, signals_.theta_hat, signals_.sigma_hat, u_l1_;
+  return z;
+}
+
+void RateController::set_state(const RateState& z) {
+  signals_.predictor = z.head<3>();
+  signals_.lambda_hat = z.segment<3>(3);
+  signals_.theta_hat = z.segment<3>(6);
+  signals_.sigma_hat = z.segment<3>(9);
+  u_l1_ = z.segment<3>(12);
+  if (filtered()) signals_.u_adaptive = u_l1_;
+  started_ = true;
+}
+
+Eigen::Vector3d RateController::nominal_baseline(const RateInput& in) const {
+  bool guarded = false;
+  return baseline(in, Eigen::Vector3d::Ones(), guarded);
+}
+
+Eigen::Vector3d RateController::output(const RateInput& in, const RateState& z,
+                                       RateSignals* signals) const {
+  const Eigen::Vector3d lambda_hat = z.segment<3>(3);
+  const double nx = in.omega_rad_s.lpNorm<Eigen::Infinity>();
+  const Eigen::Vector3d eta_rest = z.segment<3>(6) * nx + z.segment<3>(9);
+  const Eigen::Vector3d u_a = adaptive_command(lambda_hat, eta_rest, z.segment<3>(12));
+  bool guarded = false;
+  const Eigen::Vector3d u_b = baseline(in, adaptive() ? lambda_hat : Eigen::Vector3d::Ones(),
+                                       guarded);
+  if (signals != nullptr) {
+    signals->predictor = z.head<3>();
+    signals->lambda_hat = lambda_hat;
+    signals->theta_hat = z.segment<3>(6);
+    signals->sigma_hat = z.segment<3>(9);
+    signals->u_baseline = u_b;
+    signals->u_adaptive = u_a;
+    signals->u = u_b + u_a;
+    signals->prediction_error_inf =
+        adaptive() ? (z.head<3>() - in.omega_rad_s).lpNorm<Eigen::Infinity>() : 0.0;
+    signals->inversion_guarded = guarded;
+  }
+  return u_b + u_a;
+}
+
+RateState RateController::state_derivative(const RateInput& in, const RateState& z) const {
+  RateState dz = RateState::Zero();
+  if (!adaptive()) return dz;
+  const Eigen::Matrix3d& G = input_matrix(in);
+  const Eigen::Vector3d& x = in.omega_rad_s;
+  const double nx = x.lpNorm<Eigen::Infinity>();
+  const Eigen::Vector3d x_hat = z.head<3>(), lambda_hat = z.segment<3>(3),
+                        theta_hat = z.segment<3>(6), sigma_hat = z.segment<3>(9),
+                        u_l1 = z.segment<3>(12);
+  const Eigen::Vector3d eta_rest = theta_hat * nx + sigma_hat;
+  const Eigen::Vector3d u_a = adaptive_command(lambda_hat, eta_rest, u_l1);
+  const Eigen::Vector3d y = G.transpose() * P_ * (x_hat - x);
+  dz.head<3>() = A_m_ * x_hat - A_m_ * in.omega_cmd_rad_s +
+                 G * (lambda_hat.cwiseProduct(u_a) + eta_rest);                 // (17)
+  dz.segment<3>(3) = p_.Gamma * project(lambda_hat, -y.cwiseProduct(u_a), p_.lambda_box);  // (19)
+  dz.segment<3>(6) = p_.Gamma * project(theta_hat, -y * nx, p_.theta_box);
+  dz.segment<3>(9) = p_.Gamma * project(sigma_hat, -y, p_.sigma_box);
+  if (filtered()) dz.segment<3>(12) = -p_.K_D * (lambda_hat.cwiseProduct(u_l1) + eta_rest);  // (15)
+  return dz;
 }
 
 double adaptation_step_limit(const RateControllerParams& p, const Eigen::Matrix3d& G,

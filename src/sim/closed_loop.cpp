@@ -1,11 +1,13 @@
 #include "l1andi/sim/closed_loop.hpp"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "l1andi/airframe/linearise.hpp"
 #include "l1andi/core/error.hpp"
+#include "simulator.hpp"
 
 namespace l1andi::sim {
 
@@ -20,118 +22,309 @@ const char* to_string(RunStatus s) {
   }
   return "unknown";
 }
+const char* to_string(LoopKind k) { return k == LoopKind::rate ? "rate" : "attitude"; }
+const char* to_string(ControllerMode m) {
+  return m == ControllerMode::sampled ? "sampled" : "continuous";
+}
+const char* to_string(ThrottleMode m) { return m == ThrottleMode::hold ? "hold" : "airspeed_pi"; }
 
-namespace {
-
-using airframe::StateVector;
-namespace si = airframe::state_index;
-
-// CG offset at time t: the trim offset before the event, then a step or a linear ramp.
-Vec3 cg_at(double t, const Vec3& before, const SimConfig& c) {
-  if (t < c.shift_time_s) return before;
-  if (c.shift_ramp_s <= 0.0) return c.cg_after_m;
-  const double s = std::min(1.0, (t - c.shift_time_s) / c.shift_ramp_s);
-  return before + s * (c.cg_after_m - before);
+control::RateControllerParams with_linear_baseline(control::RateControllerParams params,
+                                                   const airframe::AirframeModel& model,
+                                                   const airframe::MassProperties& nominal,
+                                                   const airframe::OperatingPoint& trim) {
+  if (params.kind != control::ControllerKind::l1 && params.kind != control::ControllerKind::mrac) {
+    return params;
+  }
+  airframe::MassProperties m = nominal;
+  m.cg_offset_m.setZero();  // the controller's model knows no CG shift
+  const airframe::Linearisation lin = airframe::linearise(model, m, m, trim);
+  params.A_p = lin.A_p;
+  params.B_p = lin.B_p;
+  params.u_trim_rad = trim.u.surfaces_rad;
+  return params;
 }
 
-// Why the state is outside the simulation envelope, or "".
-std::string divergence(const Eigen::VectorXd& z, double trim_airspeed) {
+namespace detail {
+namespace si = airframe::state_index;
+
+Vec3 attitude_of(const airframe::StateVector& x) {
+  const double V = x.segment<3>(si::u).norm();
+  return Vec3(std::atan2(x(si::w), x(si::u)),
+              V > 0.0 ? std::asin(std::clamp(x(si::v) / V, -1.0, 1.0)) : 0.0, x(si::phi));
+}
+
+Simulator::Simulator(const ClosedLoopSetup& setup, const SimConfig& c)
+    : setup_(setup), config_(c), controller_(setup.rate), main_(setup.outer) {
+  if (setup.model == nullptr) throw Error("sim", "the closed loop needs an airframe model");
+  if (!(c.plant_dt_s > 0.0) || !(c.controller_dt_s > 0.0) || !(c.duration_s > 0.0)) {
+    throw Error("sim", "simulation steps and duration must be > 0");
+  }
+  per_sample_ = std::lround(c.controller_dt_s / c.plant_dt_s);
+  if (per_sample_ < 1 || std::abs(per_sample_ * c.plant_dt_s - c.controller_dt_s) > 1e-12) {
+    throw Error("sim", "the controller step must be a whole multiple of the plant step");
+  }
+  nc_ = static_cast<int>(setup.actuators.channels.size());
+  engines_ = setup.model->engines();
+  if (nc_ != 3 + engines_) throw Error("sim", "the actuator set must have 3 surfaces + the engines");
+  if (c.reference_system && setup.rate.kind != control::ControllerKind::l1andi &&
+      setup.rate.kind != control::ControllerKind::l1) {
+    throw Error("sim", "the reference system is defined for the filtered controllers (l1andi, l1)");
+  }
+  const airframe::OperatingPoint& trim = setup.trim;
+  V_trim_ = trim.x.segment<3>(si::u).norm();
+  x2_trim_ = attitude_of(trim.x);
+  main_.z.resize(12 + nc_);
+  main_.z.head<12>() = trim.x;
+  main_.z.segment<3>(12) = trim.u.surfaces_rad;
+  main_.z.tail(engines_) = trim.u.throttles;
+  main_.cmd = main_.z.tail(nc_);
+  main_.x2_cmd = x2_trim_;
+  controller_state_ = controller_.initial_state(trim.x.segment<3>(si::p));
+  if (c.reference_system) reference_ = Reference{main_, Vec3::Zero()};
+}
+
+airframe::Controls Simulator::controls(const Vec& z, const Vec& cmd) const {
+  airframe::Controls u;
+  if (config_.ideal_actuators) {
+    u.surfaces_rad = cmd.head<3>();
+    u.throttles = cmd.tail(engines_);
+  } else {
+    u.surfaces_rad = z.segment<3>(12);
+    u.throttles = z.tail(engines_);
+  }
+  return u;
+}
+
+Vec3 Simulator::cg_at(double t) const {
+  const Vec3& before = setup_.mass.cg_offset_m;
+  if (t < config_.shift_time_s) return before;
+  if (config_.shift_ramp_s <= 0.0) return config_.cg_after_m;
+  const double s = std::min(1.0, (t - config_.shift_time_s) / config_.shift_ramp_s);
+  return before + s * (config_.cg_after_m - before);
+}
+
+Vec Simulator::plant_derivative(double t, const Vec& z, const Vec& cmd) const {
+  airframe::MassProperties m = setup_.mass;
+  m.cg_offset_m = cg_at(t);
+  Vec dz(12 + nc_);
+  dz.head<12>() = airframe::plant_derivative(*setup_.model, m, z.head<12>(), controls(z, cmd));
+  if (config_.ideal_actuators) {
+    dz.tail(nc_).setZero();
+  } else {
+    dz.tail(nc_) = setup_.actuators.derivative(z.tail(nc_), cmd);
+  }
+  return dz;
+}
+
+control::RateInput Simulator::rate_input(const Vec& z, const Vec& cmd,
+                                         const Vec3& omega_cmd) const {
+  const airframe::RateDynamics rd = airframe::nominal_rate_dynamics(
+      *setup_.model, setup_.nominal, z.head<12>(), controls(z, cmd));
+  control::RateInput in;
+  in.omega_rad_s = z.segment<3>(si::p);
+  in.omega_cmd_rad_s = omega_cmd;
+  in.f1 = rd.f1;
+  in.G1 = rd.G1;
+  return in;
+}
+
+void Simulator::nominal_model(const control::RateInput& in, Vec3& f, Mat3& G) const {
+  const control::RateControllerParams& p = setup_.rate;
+  if (p.kind == control::ControllerKind::l1 || p.kind == control::ControllerKind::mrac) {
+    f = p.A_p * in.omega_rad_s - p.B_p * p.u_trim_rad;
+    G = p.B_p;
+  } else {
+    f = in.f1;
+    G = in.G1;
+  }
+}
+
+Vec3 Simulator::disturbance(double t, const Vec& z, const Vec& cmd,
+                            const control::RateInput& in) const {
+  airframe::MassProperties m = setup_.mass;
+  m.cg_offset_m = cg_at(t);
+  const airframe::Controls u = controls(z, cmd);
+  const Vec3 omega_dot =
+      airframe::plant_derivative(*setup_.model, m, z.head<12>(), u).segment<3>(si::p);
+  Vec3 f;
+  Mat3 G;
+  nominal_model(in, f, G);
+  return G.partialPivLu().solve(omega_dot - f) - u.surfaces_rad;
+}
+
+void Simulator::outer_sample(double t, Flight& f) const {
+  const double T = config_.controller_dt_s;
+  if (config_.loop == LoopKind::attitude) {
+    const airframe::StateVector x = f.z.head<12>();
+    control::OuterLoopInput in;
+    in.x2 = attitude_of(x);
+    f.x2_cmd = x2_trim_ + command_at(config_.commands, t);
+    in.x2_cmd = f.x2_cmd;
+    in.x2_cmd_dot = command_rate_at(config_.commands, t);
+    in.theta_rad = x(si::theta);
+    // f2 = (1/(m V_a)) S2 F', F' = F_aero + F_thrust + m g_b of the nominal model (64).
+    const airframe::Controls u = controls(f.z, f.cmd);
+    const airframe::AirData air = airframe::isa_troposphere(x(si::altitude));
+    const airframe::ForcesMoments fm =
+        setup_.model->forces_moments(x, u, air, Eigen::VectorXd(0));
+    const double m = setup_.nominal.mass_kg;
+    const Vec3 F = fm.force_N + m * airframe::gravity_body(x(si::phi), x(si::theta),
+                                                           setup_.model->gravity_m_s2());
+    in.f2 = control::outer_S2(in.x2(0), in.x2(1)) * F / (m * x.segment<3>(si::u).norm());
+    f.omega_cmd = f.outer.update(in, T);
+  } else {
+    f.omega_cmd = command_at(config_.commands, t);
+  }
+  if (config_.throttle == ThrottleMode::airspeed_pi && engines_ > 0) {
+    const double e = V_trim_ - f.z.segment<3>(si::u).norm();
+    const airframe::ActuatorChannel& ch = setup_.actuators.channels[3];
+    const double lever_trim = setup_.trim.u.throttles(0);
+    const double raw = lever_trim + config_.throttle_pi.kp_rad_per_m_s * e +
+                       config_.throttle_pi.ki_rad_per_m * (f.airspeed_integral_m + T * e);
+    const double lever = std::clamp(raw, ch.min, ch.max);
+    if (lever == raw) f.airspeed_integral_m += T * e;  // anti-windup: frozen on a limit
+    f.cmd.tail(engines_).setConstant(lever);
+  }
+}
+
+void Simulator::sample(double t) {
+  const double T = config_.controller_dt_s;
+  outer_sample(t, main_);
+  const control::RateInput in = rate_input(main_.z, main_.cmd, main_.omega_cmd);
+  if (continuous()) {
+    main_.cmd.head<3>() = controller_.output(in, controller_state_, &continuous_signals_);
+  } else {
+    main_.cmd.head<3>() = controller_.update(in, T);
+  }
+  if (reference_) {
+    last_disturbance_ = disturbance(t, main_.z, main_.cmd, in);
+    Flight& r = reference_->flight;
+    outer_sample(t, r);
+    const control::RateInput rin = rate_input(r.z, r.cmd, r.omega_cmd);
+    r.cmd.head<3>() = controller_.nominal_baseline(rin) + reference_->u_l1;
+    // u̇_L1,ref = −K_D(u_L1,ref + δ(x_ref, t)): C(s)/λ with λ = 1 (NOTES §5).
+    reference_->u_l1 += T * (-setup_.rate.K_D * (reference_->u_l1 + disturbance(t, r.z, r.cmd, rin)));
+  }
+}
+
+void Simulator::advance(double t) {
+  const double h = config_.plant_dt_s;
+  auto rk4 = [&](Vec& z, auto&& f) {
+    const Vec k1 = f(t, z);
+    const Vec k2 = f(t + 0.5 * h, Vec(z + 0.5 * h * k1));
+    const Vec k3 = f(t + 0.5 * h, Vec(z + 0.5 * h * k2));
+    const Vec k4 = f(t + h, Vec(z + h * k3));
+    z += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  };
+  if (continuous()) {
+    // Plant and controller states together; the surface command follows the controller output
+    // at every stage (the attitude loop's rate command and the throttle are held).
+    const int n = 12 + nc_;
+    Vec w(n + control::kRateStates);
+    w.head(n) = main_.z;
+    w.tail(control::kRateStates) = controller_state_;
+    rk4(w, [&](double ts, const Vec& s) {
+      const Vec z = s.head(n);
+      const control::RateState c = s.tail(control::kRateStates);
+      Vec cmd = main_.cmd;
+      const control::RateInput in = rate_input(z, cmd, main_.omega_cmd);
+      cmd.head<3>() = controller_.output(in, c);
+      Vec ds(n + control::kRateStates);
+      ds.head(n) = plant_derivative(ts, z, cmd);
+      ds.tail(control::kRateStates) = controller_.state_derivative(in, c);
+      return ds;
+    });
+    main_.z = w.head(n);
+    controller_state_ = w.tail(control::kRateStates);
+    if (config_.ideal_actuators) {
+      // The surfaces are the controller output at the end of the step.
+      main_.cmd.head<3>() = controller_.output(rate_input(main_.z, main_.cmd, main_.omega_cmd),
+                                               controller_state_);
+    }
+  } else {
+    rk4(main_.z, [&](double ts, const Vec& z) { return plant_derivative(ts, z, main_.cmd); });
+  }
+  if (reference_) {
+    Flight& r = reference_->flight;
+    rk4(r.z, [&](double ts, const Vec& z) { return plant_derivative(ts, z, r.cmd); });
+  }
+}
+
+namespace {
+std::string outside_envelope(const Vec& z, double V_trim) {
   if (!z.allFinite()) return "non-finite state";
   if (z.segment<3>(si::p).cwiseAbs().maxCoeff() > 5.0) return "body rate above 5 rad/s";
   const double V = z.segment<3>(si::u).norm();
-  if (V < 0.3 * trim_airspeed || V > 3.0 * trim_airspeed)
-    return "airspeed outside 0.3 ... 3 x trim";
+  if (V < 0.3 * V_trim || V > 3.0 * V_trim) return "airspeed outside 0.3 ... 3 x trim";
   const double h = z(si::altitude);
   if (h < airframe::kIsaMinAltitude_m || h > airframe::kIsaMaxAltitude_m) {
     return "altitude outside the ISA troposphere";
   }
   return {};
 }
-
 }  // namespace
 
-SimResult simulate_rate_loop(const airframe::AirframeModel& model,
-                             const airframe::MassProperties& mass,
-                             const airframe::MassProperties& nominal,
-                             const airframe::OperatingPoint& trim,
-                             const airframe::ActuatorSet& actuators,
-                             control::RateController& controller, const RateCommand& command,
-                             const SimConfig& c) {
-  if (!(c.plant_dt_s > 0.0) || !(c.controller_dt_s > 0.0) || !(c.duration_s > 0.0)) {
-    throw Error("sim", "simulation steps and duration must be > 0");
+std::string Simulator::divergence() const {
+  std::string why = outside_envelope(main_.z, V_trim_);
+  if (why.empty() && continuous() && !controller_state_.allFinite()) {
+    why = "non-finite controller state";
   }
-  const long per_sample = std::lround(c.controller_dt_s / c.plant_dt_s);
-  if (per_sample < 1 || std::abs(per_sample * c.plant_dt_s - c.controller_dt_s) > 1e-12) {
-    throw Error("sim", "the controller step must be a whole multiple of the plant step");
+  if (why.empty() && reference_) {
+    why = outside_envelope(reference_->flight.z, V_trim_);
+    if (!why.empty()) why = "reference system: " + why;
   }
-  const int nc = static_cast<int>(actuators.channels.size());
-  const int engines = model.engines();
-  if (nc != 3 + engines) throw Error("sim", "the actuator set must have 3 surfaces + the engines");
+  return why;
+}
 
-  // z = [12 rigid-body states; actuator positions (surfaces, throttles)].
-  Eigen::VectorXd z(12 + nc);
-  z.head<12>() = trim.x;
-  z.segment<3>(12) = trim.u.surfaces_rad;
-  z.tail(engines) = trim.u.throttles;
-  Eigen::VectorXd cmd(nc);
-  cmd.head<3>() = trim.u.surfaces_rad;
-  cmd.tail(engines) = trim.u.throttles;  // throttles held at trim
-  const double V_trim = trim.x.segment<3>(si::u).norm();
+bool Simulator::surface_on_limit() const {
+  if (config_.ideal_actuators) return false;
+  for (int j = 0; j < 3; ++j) {
+    const airframe::ActuatorChannel& ch = setup_.actuators.channels[static_cast<std::size_t>(j)];
+    if (main_.z(12 + j) <= ch.min + 1e-9 || main_.z(12 + j) >= ch.max - 1e-9) return true;
+  }
+  return false;
+}
 
-  auto controls_of = [&](const Eigen::VectorXd& s) {
-    airframe::Controls u;
-    const Eigen::VectorXd pos = c.ideal_actuators ? cmd : Eigen::VectorXd(s.tail(nc));
-    u.surfaces_rad = pos.head<3>();
-    u.throttles = pos.tail(engines);
-    return u;
-  };
-  auto derivative = [&](double t, const Eigen::VectorXd& s) {
-    airframe::MassProperties m = mass;
-    m.cg_offset_m = cg_at(t, mass.cg_offset_m, c);
-    Eigen::VectorXd ds(12 + nc);
-    ds.head<12>() = airframe::plant_derivative(model, m, s.head<12>(), controls_of(s));
-    ds.tail(nc) =
-        c.ideal_actuators ? Eigen::VectorXd::Zero(nc) : actuators.derivative(s.tail(nc), cmd);
-    return ds;
-  };
+LogSample Simulator::log_sample(double t) const {
+  LogSample ls;
+  ls.t_s = t;
+  ls.x = main_.z.head<12>();
+  ls.x2_rad = attitude_of(ls.x);
+  ls.x2_cmd_rad = main_.x2_cmd;
+  ls.omega_cmd_rad_s = main_.omega_cmd;
+  ls.surfaces_rad = controls(main_.z, main_.cmd).surfaces_rad;
+  ls.surface_cmd_rad = main_.cmd.head<3>();
+  ls.throttle = engines_ > 0 ? controls(main_.z, main_.cmd).throttles(0) : 0.0;
+  ls.signals = continuous() ? continuous_signals_ : controller_.signals();
+  if (reference_) {
+    ls.reference_omega_rad_s = reference_->flight.z.segment<3>(si::p);
+    ls.reference_u_l1_rad = reference_->u_l1;
+    ls.disturbance = last_disturbance_;
+  }
+  return ls;
+}
 
+}  // namespace detail
+
+SimResult simulate(const ClosedLoopSetup& setup, const SimConfig& c) {
+  detail::Simulator sim(setup, c);
   SimResult out;
+  out.reference_system = sim.has_reference();
+  out.x2_trim_rad = detail::attitude_of(setup.trim.x);
   const long steps = std::lround(c.duration_s / c.plant_dt_s);
+  const long per_sample = sim.plant_steps_per_sample();
   const double h = c.plant_dt_s;
-  controller.reset();
+  const long log_every = std::max(1, c.log_every);
+  out.log.reserve(static_cast<std::size_t>(steps / log_every + 2));
   for (long k = 0; k <= steps; ++k) {
-    const double t = k * h;
-    const bool sample = k % per_sample == 0, logged = k % std::max(1, c.log_every) == 0;
-    const Eigen::Vector3d xc = sample || logged ? command(t) : Eigen::Vector3d::Zero();
-    if (sample) {
-      const airframe::RateDynamics rd =
-          airframe::nominal_rate_dynamics(model, nominal, z.head<12>(), controls_of(z));
-      control::RateInput in;
-      in.omega_rad_s = z.segment<3>(si::p);
-      in.omega_cmd_rad_s = xc;
-      in.f1 = rd.f1;
-      in.G1 = rd.G1;
-      cmd.head<3>() = controller.update(in, c.controller_dt_s);  // ideal actuators: used as is
-    }
-    if (logged) {
-      LogSample ls;
-      ls.t_s = t;
-      ls.x = z.head<12>();
-      ls.omega_cmd_rad_s = xc;
-      ls.surfaces_rad = controls_of(z).surfaces_rad;
-      ls.surface_cmd_rad = cmd.head<3>();
-      ls.signals = controller.signals();
-      out.log.push_back(ls);
-    }
+    const double t = static_cast<double>(k) * h;
+    if (k % per_sample == 0) sim.sample(t);
+    if (k % log_every == 0) out.log.push_back(sim.log_sample(t));
+    if (c.progress && k % 2000 == 0) c.progress(t);
     out.end_time_s = t;
     if (k == steps) break;
-    // Classical RK4 over one plant step, commands held.
-    const Eigen::VectorXd k1 = derivative(t, z);
-    const Eigen::VectorXd k2 = derivative(t + 0.5 * h, z + 0.5 * h * k1);
-    const Eigen::VectorXd k3 = derivative(t + 0.5 * h, z + 0.5 * h * k2);
-    const Eigen::VectorXd k4 = derivative(t + h, z + h * k3);
-    z += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-    if (const std::string why = divergence(z, V_trim); !why.empty()) {
+    sim.advance(t);
+    if (const std::string why = sim.divergence(); !why.empty()) {
       out.status = RunStatus::diverged;
       out.end_time_s = t + h;
       std::ostringstream os;
@@ -139,20 +332,13 @@ SimResult simulate_rate_loop(const airframe::AirframeModel& model,
       out.reason = os.str();
       return out;
     }
-    if (!c.ideal_actuators) {
-      for (int j = 0; j < 3; ++j) {
-        const airframe::ActuatorChannel& ch = actuators.channels[static_cast<std::size_t>(j)];
-        if (z(12 + j) <= ch.min + 1e-9 || z(12 + j) >= ch.max - 1e-9) {
-          out.saturation_time_s += h;
-          break;
-        }
-      }
-    }
+    if (sim.surface_on_limit()) out.saturation_time_s += h;
   }
-  if (out.saturation_time_s > 1.0) {
+  if (out.saturation_time_s > c.saturation_limit_s) {
     out.status = RunStatus::saturated;
-    out.reason =
-        "a surface sat on a position limit for " + std::to_string(out.saturation_time_s) + " s";
+    std::ostringstream os;
+    os << "a surface sat on a position limit for " << out.saturation_time_s << " s";
+    out.reason = os.str();
   }
   return out;
 }

@@ -7,15 +7,15 @@
 namespace l1andi::sim {
 namespace {
 
-// 0 before t0, 1 after t0 + edge, linear in between (a sharp step for edge = 0).
-double smooth_step(double t, double t0, double edge) {
-  if (edge <= 0.0) return t >= t0 ? 1.0 : 0.0;
+// 0 before t0, 1 after t0 + edge, linear in between (a sharp step for edge = 0); or its time
+// derivative (1/edge on the edge, 0 elsewhere: the jump of a sharp step has no finite rate).
+double smooth_step(double t, double t0, double edge, bool rate) {
+  if (edge <= 0.0) return rate ? 0.0 : (t >= t0 ? 1.0 : 0.0);
+  if (rate) return t >= t0 && t < t0 + edge ? 1.0 / edge : 0.0;
   return std::clamp((t - t0) / edge, 0.0, 1.0);
 }
 
-}  // namespace
-
-Eigen::Vector3d command_at(const std::vector<CommandSegment>& segments, double t) {
+Eigen::Vector3d evaluate(const std::vector<CommandSegment>& segments, double t, bool rate) {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   for (const CommandSegment& s : segments) {
     if (s.channel < 0 || s.channel > 2) {
@@ -28,7 +28,7 @@ Eigen::Vector3d command_at(const std::vector<CommandSegment>& segments, double t
     double v = 0.0;
     switch (s.shape) {
       case CommandSegment::Shape::step:
-        v = smooth_step(t, s.start_s, s.edge_s);
+        v = smooth_step(t, s.start_s, s.edge_s, rate);
         break;
       case CommandSegment::Shape::doublet: {
         const double t1 = s.start_s + s.duration_s, t2 = t1 + s.duration_s;
@@ -36,18 +36,27 @@ Eigen::Vector3d command_at(const std::vector<CommandSegment>& segments, double t
         // time (the first begins edge/2 early): the net area is 0 and each half's is
         // A·(duration − edge/4), the middle edge taking A·edge/4 from each.
         const double e = s.edge_s, h = 0.5 * s.edge_s;
-        v = smooth_step(t, s.start_s - h, e) - 2.0 * smooth_step(t, t1 - h, e) +
-            smooth_step(t, t2 - h, e);
+        v = smooth_step(t, s.start_s - h, e, rate) - 2.0 * smooth_step(t, t1 - h, e, rate) +
+            smooth_step(t, t2 - h, e, rate);
         break;
       }
       case CommandSegment::Shape::ramp:
-        v = s.duration_s > 0.0 ? std::clamp((t - s.start_s) / s.duration_s, 0.0, 1.0)
-                               : (t >= s.start_s ? 1.0 : 0.0);
+        v = smooth_step(t, s.start_s, s.duration_s, rate);
         break;
     }
     c(s.channel) += s.amplitude * v;
   }
   return c;
+}
+
+}  // namespace
+
+Eigen::Vector3d command_at(const std::vector<CommandSegment>& segments, double t) {
+  return evaluate(segments, t, false);
+}
+
+Eigen::Vector3d command_rate_at(const std::vector<CommandSegment>& segments, double t) {
+  return evaluate(segments, t, true);
 }
 
 }  // namespace l1andi::sim

@@ -36,7 +36,47 @@ struct Biquad {
   }
 };
 
+// Tracking metrics of one channel, fed sample by sample after the event.
+class ChannelTracker {
+ public:
+  ChannelTracker(double final_cmd, double trim, double band_abs)
+      : final_(final_cmd), trim_(trim), band_(std::max(band_abs, 0.05 * std::abs(final_cmd - trim))) {}
+  void add(double t, double value, double cmd) {
+    const double err = value - cmd;
+    m_.peak_abs_error_after_event = std::max(m_.peak_abs_error_after_event, std::abs(err));
+    sum_sq_ += err * err;
+    ++n_;
+    if (final_ != trim_) {
+      peak_past_ = std::max(peak_past_, (value - final_) * (final_ > trim_ ? 1.0 : -1.0));
+    }
+    if (std::abs(err) > band_) last_out_ = t;
+  }
+  ChannelMetrics finish(double t_e, double t_end, double dt) {
+    m_.rms_error_after_event = n_ > 0 ? std::sqrt(sum_sq_ / static_cast<double>(n_)) : 0.0;
+    m_.overshoot_pct = final_ != trim_ ? 100.0 * peak_past_ / std::abs(final_ - trim_) : kNaN;
+    if (last_out_ < 0.0) {
+      m_.settling_time_s = 0.0;
+    } else if (last_out_ >= t_end) {
+      m_.settling_time_s = kNaN;
+    } else {
+      m_.settling_time_s = last_out_ + dt - t_e;
+    }
+    return m_;
+  }
+
+ private:
+  double final_, trim_, band_;
+  double sum_sq_ = 0.0, peak_past_ = 0.0, last_out_ = -1.0;
+  long n_ = 0;
+  ChannelMetrics m_;
+};
+
 }  // namespace
+
+const char* channel_name(int index) {
+  static const char* const names[] = {"p", "q", "r", "alpha", "beta", "phi"};
+  return index >= 0 && index < 6 ? names[index] : "?";
+}
 
 RunMetrics compute_metrics(const SimResult& run, double t_e, double band_abs) {
   const std::vector<LogSample>& log = run.log;
@@ -45,17 +85,21 @@ RunMetrics compute_metrics(const SimResult& run, double t_e, double band_abs) {
   RunMetrics m;
   m.saturation_time_s = run.saturation_time_s;
   const double dt = log[1].t_s - log[0].t_s;
-  const Eigen::Vector3d final_cmd = log.back().omega_cmd_rad_s * kRadToDeg;
+  const Eigen::Vector3d final_rate = log.back().omega_cmd_rad_s * kRadToDeg;
+  const Eigen::Vector3d final_att = log.back().x2_cmd_rad * kRadToDeg;
+  const Eigen::Vector3d trim_att = run.x2_trim_rad * kRadToDeg;
+  std::vector<ChannelTracker> track;
+  for (int j = 0; j < 3; ++j) track.emplace_back(final_rate(j), 0.0, band_abs);
+  for (int j = 0; j < 3; ++j) track.emplace_back(final_att(j), trim_att(j), band_abs);
 
   // Surface-rate high-pass filters (4th-order Butterworth at 5 Hz), one chain per surface.
   const double fs = 1.0 / dt;
   std::array<std::array<Biquad, 2>, 3> hp{{{Biquad(5.0, fs, 0.5412), Biquad(5.0, fs, 1.3066)},
                                            {Biquad(5.0, fs, 0.5412), Biquad(5.0, fs, 1.3066)},
                                            {Biquad(5.0, fs, 0.5412), Biquad(5.0, fs, 1.3066)}}};
-  Eigen::Vector3d sum_sq = Eigen::Vector3d::Zero();
-  Eigen::Vector3d peak_past = Eigen::Vector3d::Zero();
-  std::array<double, 3> last_out{-1.0, -1.0, -1.0};  // last time outside the band
-  long n_after = 0;
+  if (!run.reference_system) {
+    m.max_reference_deviation_x_deg_s = m.max_reference_deviation_u_deg = kNaN;
+  }
   for (std::size_t k = 0; k < log.size(); ++k) {
     const LogSample& s = log[k];
     m.max_surface_deg =
@@ -68,20 +112,23 @@ RunMetrics compute_metrics(const SimResult& run, double t_e, double band_abs) {
         if (s.t_s >= t_e) m.surface_rate_energy_above_5hz += y * y * dt;
       }
     }
+    if (run.reference_system) {
+      m.max_reference_deviation_x_deg_s =
+          std::max(m.max_reference_deviation_x_deg_s,
+                   (s.reference_omega_rad_s - s.x.segment<3>(airframe::state_index::p))
+                           .lpNorm<Eigen::Infinity>() *
+                       kRadToDeg);
+      m.max_reference_deviation_u_deg = std::max(
+          m.max_reference_deviation_u_deg,
+          (s.reference_u_l1_rad - s.signals.u_adaptive).lpNorm<Eigen::Infinity>() * kRadToDeg);
+    }
     if (s.t_s < t_e) continue;
-    ++n_after;
     const Eigen::Vector3d x = s.x.segment<3>(airframe::state_index::p) * kRadToDeg;
-    const Eigen::Vector3d err = x - s.omega_cmd_rad_s * kRadToDeg;
+    const Eigen::Vector3d xc = s.omega_cmd_rad_s * kRadToDeg;
+    const Eigen::Vector3d a = s.x2_rad * kRadToDeg, ac = s.x2_cmd_rad * kRadToDeg;
     for (int j = 0; j < 3; ++j) {
-      ChannelMetrics& c = m.rate[j];
-      c.peak_abs_error_after_event = std::max(c.peak_abs_error_after_event, std::abs(err(j)));
-      sum_sq(j) += err(j) * err(j);
-      if (final_cmd(j) != 0.0) {
-        peak_past(j) =
-            std::max(peak_past(j), (x(j) - final_cmd(j)) * (final_cmd(j) > 0 ? 1.0 : -1.0));
-      }
-      const double band = std::max(band_abs, 0.05 * std::abs(final_cmd(j)));
-      if (std::abs(err(j)) > band) last_out[j] = s.t_s;
+      track[static_cast<std::size_t>(j)].add(s.t_s, x(j), xc(j));
+      track[static_cast<std::size_t>(3 + j)].add(s.t_s, a(j), ac(j));
     }
     m.max_prediction_error_deg_s =
         std::max(m.max_prediction_error_deg_s, s.signals.prediction_error_inf * kRadToDeg);
@@ -91,17 +138,8 @@ RunMetrics compute_metrics(const SimResult& run, double t_e, double band_abs) {
     m.max_abs_sigma_hat = std::max(m.max_abs_sigma_hat, s.signals.sigma_hat.cwiseAbs().maxCoeff());
   }
   for (int j = 0; j < 3; ++j) {
-    ChannelMetrics& c = m.rate[j];
-    c.rms_error_after_event =
-        n_after > 0 ? std::sqrt(sum_sq(j) / static_cast<double>(n_after)) : 0.0;
-    c.overshoot_pct = final_cmd(j) != 0.0 ? 100.0 * peak_past(j) / std::abs(final_cmd(j)) : kNaN;
-    if (last_out[j] < 0.0) {
-      c.settling_time_s = 0.0;
-    } else if (last_out[j] >= log.back().t_s) {
-      c.settling_time_s = kNaN;
-    } else {
-      c.settling_time_s = last_out[j] + dt - t_e;
-    }
+    m.rate[j] = track[static_cast<std::size_t>(j)].finish(t_e, log.back().t_s, dt);
+    m.attitude[j] = track[static_cast<std::size_t>(3 + j)].finish(t_e, log.back().t_s, dt);
   }
   return m;
 }

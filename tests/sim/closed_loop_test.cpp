@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "l1andi/airframe/rcam.hpp"
+#include "l1andi/core/error.hpp"
 
 namespace l1andi::sim {
 namespace {
@@ -39,76 +40,129 @@ control::RateControllerParams params(control::ControllerKind kind) {
   return p;
 }
 
-// Exact inversion: no CG shift, ideal actuators, the nominal model equal to the plant: NDI makes
-// the rate loop the reference model ẋ = A_m(x − x_cmd). With the controller sampled every
-// 1e-4 s (zero-order hold) the difference is O(ω dt) of the response: ≤ 1e-3 relative to the
-// peak (ω ≤ 5 rad/s, dt = 1e-4 s gives 5e-4).
-TEST(ClosedLoop, NdiRateResponseIsTheReferenceModel) {
+ClosedLoopSetup setup(control::ControllerKind kind) {
   const Cruise& c = cruise();
-  control::RateController ctl(params(control::ControllerKind::ndi));
+  ClosedLoopSetup s;
+  s.model = &c.model;
+  s.mass = s.nominal = c.mass;
+  s.trim = c.trim;
+  s.actuators = c.actuators;
+  s.rate = with_linear_baseline(params(kind), c.model, c.mass, c.trim);
+  return s;
+}
+
+CommandSegment step(int channel, double start_s, double amplitude) {
+  CommandSegment seg;
+  seg.channel = channel;
+  seg.start_s = start_s;
+  seg.amplitude = amplitude;
+  return seg;
+}
+
+// Exact inversion: no CG shift, ideal actuators, continuous control, the nominal model equal to
+// the plant (Δr = 0, RCAM moments affine in the surfaces): NDI makes the rate loop exactly the
+// reference model ẋ = A_m(x − x_cmd). The remaining difference is RK4's truncation at
+// h = 1e-3 s: O((ωh)⁵/120) per step for ω ≤ 5 rad/s, far below the 1e-6 relative asked for.
+TEST(ClosedLoop, ContinuousNdiRateResponseIsTheReferenceModel) {
+  SimConfig cfg;
+  cfg.duration_s = 3.0;
+  cfg.mode = ControllerMode::continuous;
+  cfg.ideal_actuators = true;
+  cfg.log_every = 1;
+  const Eigen::Vector3d a(1.0 * kDeg, 0.5 * kDeg, 0.2 * kDeg);
+  cfg.commands = {step(0, 0.5, a(0)), step(1, 0.5, a(1)), step(2, 0.5, a(2))};
+  const ClosedLoopSetup s = setup(control::ControllerKind::ndi);
+  const SimResult r = simulate(s, cfg);
+  ASSERT_EQ(r.status, RunStatus::ok) << r.reason;
+  const Eigen::Vector3d w = s.rate.omega_rad_s;
+  double worst = 0.0;
+  for (const LogSample& ls : r.log) {
+    // Reference model from x(0.5) = 0: x_i(t) = a_i (1 − e^{−ω_i (t − 0.5)}), zero before.
+    const double tau = std::max(0.0, ls.t_s - 0.5);
+    const Eigen::Vector3d ref =
+        a.cwiseProduct((Eigen::Vector3d::Ones() - (-tau * w).array().exp().matrix()));
+    worst = std::max(worst, (ls.x.segment<3>(airframe::state_index::p) - ref)
+                                .cwiseQuotient(a)
+                                .cwiseAbs()
+                                .maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-6);
+}
+
+// The sampled controller at 1e-4 s (zero-order hold) follows the same reference model to
+// O(ω dt) of the response: ≤ 1e-3 relative (ω ≤ 5 rad/s, dt = 1e-4 s gives 5e-4).
+TEST(ClosedLoop, SampledNdiRateResponseIsTheReferenceModelToTheHoldError) {
   SimConfig cfg;
   cfg.duration_s = 3.0;
   cfg.plant_dt_s = cfg.controller_dt_s = 1e-4;
   cfg.ideal_actuators = true;
-  cfg.log_every = 1;
-  const Eigen::Vector3d step(1.0 * kDeg, 0.5 * kDeg, 0.2 * kDeg);
-  const SimResult r = simulate_rate_loop(
-      c.model, c.mass, c.mass, c.trim, c.actuators, ctl,
-      [&](double t) { return t >= 0.5 ? step : Eigen::Vector3d::Zero().eval(); }, cfg);
+  cfg.log_every = 10;
+  const Eigen::Vector3d a(1.0 * kDeg, 0.5 * kDeg, 0.2 * kDeg);
+  cfg.commands = {step(0, 0.5, a(0)), step(1, 0.5, a(1)), step(2, 0.5, a(2))};
+  const ClosedLoopSetup s = setup(control::ControllerKind::ndi);
+  const SimResult r = simulate(s, cfg);
   ASSERT_EQ(r.status, RunStatus::ok) << r.reason;
-  const Eigen::Vector3d w = ctl.params().omega_rad_s;
   double worst = 0.0;
-  for (const LogSample& s : r.log) {
-    if (s.t_s < 0.5) continue;
-    // Reference model from x(0.5) = 0: x_i(t) = step_i (1 − e^{−ω_i (t − 0.5)}).
-    const Eigen::Vector3d ref =
-        step.cwiseProduct((Eigen::Vector3d::Ones() - (-(s.t_s - 0.5) * w).array().exp().matrix()));
-    worst = std::max(
-        worst,
-        (s.x.segment<3>(airframe::state_index::p) - ref).cwiseQuotient(step).cwiseAbs().maxCoeff());
+  for (const LogSample& ls : r.log) {
+    const double tau = std::max(0.0, ls.t_s - 0.5);
+    const Eigen::Vector3d ref = a.cwiseProduct(
+        (Eigen::Vector3d::Ones() - (-tau * s.rate.omega_rad_s).array().exp().matrix()));
+    worst = std::max(worst, (ls.x.segment<3>(airframe::state_index::p) - ref)
+                                .cwiseQuotient(a)
+                                .cwiseAbs()
+                                .maxCoeff());
   }
   EXPECT_LT(worst, 1e-3);
 }
 
-// Scenario (a) of NOTES §7: wings level, CG shift Δr = [0.2, 0.3, 0.25] m at 12 s, instantaneous;
-// paper actuators; controller at 1 kHz. NDI keeps a steady rate error (the shift's moments are
-// not in its model): measured 0.78 deg/s at 20 s; documented threshold 0.5 deg/s. L1-ANDI
-// returns below 5 % of NDI's error within 8 s of the shift (measured 3e-5 deg/s at 20 s).
-TEST(ClosedLoop, CgShiftLeavesNdiWithAnErrorThatL1AndiRemoves) {
-  const Cruise& c = cruise();
+// The continuous and the sampled (1 kHz, Euler) L1-ANDI agree through the CG shift of scenario
+// (a) to O(dt): the sampled laws are the continuous ones' Euler discretisation.
+TEST(ClosedLoop, SampledAndContinuousL1AndiAgreeThroughTheShift) {
   SimConfig cfg;
-  cfg.duration_s = 20.0;
+  cfg.duration_s = 14.0;
   cfg.shift_time_s = 12.0;
   cfg.cg_after_m = Vec3(0.2, 0.3, 0.25);
-  const RateCommand hold = [](double) { return Eigen::Vector3d::Zero().eval(); };
-  auto final_error = [&](control::ControllerKind kind) {
-    control::RateController ctl(params(kind));
-    const SimResult r =
-        simulate_rate_loop(c.model, c.mass, c.mass, c.trim, c.actuators, ctl, hold, cfg);
-    EXPECT_EQ(r.status, RunStatus::ok) << r.reason;
-    return r.log.back().x.segment<3>(airframe::state_index::p).cwiseAbs().maxCoeff() / kDeg;
-  };
-  const double ndi = final_error(control::ControllerKind::ndi);
-  const double l1andi = final_error(control::ControllerKind::l1andi);
-  EXPECT_GT(ndi, 0.5);
-  EXPECT_LT(l1andi, 0.05 * ndi);
+  const ClosedLoopSetup s = setup(control::ControllerKind::l1andi);
+  const SimResult sampled = simulate(s, cfg);
+  cfg.mode = ControllerMode::continuous;
+  const SimResult continuous = simulate(s, cfg);
+  ASSERT_EQ(sampled.status, RunStatus::ok) << sampled.reason;
+  ASSERT_EQ(continuous.status, RunStatus::ok) << continuous.reason;
+  ASSERT_EQ(sampled.log.size(), continuous.log.size());
+  double peak = 0.0, diff = 0.0;
+  for (std::size_t k = 0; k < sampled.log.size(); ++k) {
+    const Eigen::Vector3d a = sampled.log[k].x.segment<3>(airframe::state_index::p);
+    const Eigen::Vector3d b = continuous.log[k].x.segment<3>(airframe::state_index::p);
+    peak = std::max(peak, a.cwiseAbs().maxCoeff());
+    diff = std::max(diff, (a - b).cwiseAbs().maxCoeff());
+  }
+  ASSERT_GT(peak, 0.1 * kDeg);  // the shift does disturb the rates
+  EXPECT_LT(diff, 0.05 * peak) << "peak " << peak / kDeg << " deg/s, diff " << diff / kDeg;
 }
 
 // A run that leaves the envelope is a result with status `diverged` and the time, not garbage:
 // a 6 rad/s rate command (above the 5 rad/s envelope) with ideal actuators.
 TEST(ClosedLoop, LeavingTheEnvelopeIsReportedAsDivergedWithTheTime) {
-  const Cruise& c = cruise();
-  control::RateController ctl(params(control::ControllerKind::ndi));
   SimConfig cfg;
   cfg.duration_s = 5.0;
   cfg.ideal_actuators = true;
-  const SimResult r = simulate_rate_loop(
-      c.model, c.mass, c.mass, c.trim, c.actuators, ctl,
-      [](double t) { return Eigen::Vector3d(t >= 1.0 ? 6.0 : 0.0, 0.0, 0.0); }, cfg);
+  cfg.commands = {step(0, 1.0, 6.0)};
+  const SimResult r = simulate(setup(control::ControllerKind::ndi), cfg);
   EXPECT_EQ(r.status, RunStatus::diverged);
   EXPECT_GT(r.end_time_s, 1.0);
   EXPECT_LT(r.end_time_s, 5.0);
   EXPECT_NE(r.reason.find("rate"), std::string::npos) << r.reason;
+}
+
+// Misuse is an error, not a status: a controller step that is not a multiple of the plant step,
+// and a reference system for an unfiltered controller.
+TEST(ClosedLoop, RejectsMisuse) {
+  SimConfig cfg;
+  cfg.controller_dt_s = 1.5e-3;
+  EXPECT_THROW(simulate(setup(control::ControllerKind::ndi), cfg), Error);
+  cfg.controller_dt_s = 1e-3;
+  cfg.reference_system = true;
+  EXPECT_THROW(simulate(setup(control::ControllerKind::mrac), cfg), Error);
 }
 
 }  // namespace

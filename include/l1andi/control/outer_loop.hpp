@@ -49,6 +49,8 @@ class OuterLoop {
   Eigen::Vector3d update(const OuterLoopInput& in, double dt);
   const OuterLoopSignals& signals() const { return signals_; }
   void reset() { signals_ = OuterLoopSignals{}; }
+  /// The integral state ∫e dt (rad·s), for the linearisation of the closed loop.
+  void set_integral(const Eigen::Vector3d& integral) { signals_.integral = integral; }
 
  private:
   OuterLoopParams p_;

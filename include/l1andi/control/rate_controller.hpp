@@ -4,12 +4,13 @@
 // Plant seen by the rate loop (paper (6)-(10)): ẋ = f(x) + G(x)(λ u + θ‖x‖∞ + σ), x = ω = [p, q, r]
 // (rad/s), u = [δa, δe, δr] (rad), λ diagonal in [λmin, 1].
 //
-//   controller | baseline                                   | adaptive part
-//   NDI        | u = G⁻¹(v_des − f), λ̂ = I  (8)              | none
-//   L1-ANDI    | u_NDI = (Gλ̂)⁻¹(v_des − f)  (12)             | predictor + laws + filter: u_L1
-//   ANDI       | u_NDI as L1-ANDI                           | same laws, no filter: u_ad =
-//   −λ̂⁻¹(θ̂‖x‖ + σ̂) L1         | u_bl = B_p⁻¹((A_m − A_p)x − A_m x_cmd)     | L1 with G = B_p MRAC
-//   | u_bl as L1                                 | same laws, no filter (u_ad)
+//   controller | baseline                               | adaptive part
+//   NDI        | u = G⁻¹(v_des − f), λ̂ = I  (8)          | none
+//   L1-ANDI    | u_NDI = (Gλ̂)⁻¹(v_des − f)  (12)         | predictor + laws + filter: u_L1
+//   ANDI       | u_NDI as L1-ANDI                       | same laws, no filter:
+//              |                                        |   u_ad = −λ̂⁻¹(θ̂‖x‖∞ + σ̂)
+//   L1         | u_bl = B_p⁻¹((A_m − A_p)x − A_m x_cmd) | L1 with G = B_p
+//   MRAC       | u_bl as L1                             | same laws, no filter (u_ad)
 // with v_des = A_m(x − x_cmd) (14), A_m = −diag(ω_p, ω_q, ω_r) (72), f and G = G1 the nominal
 // model (67) supplied by the caller at the current state (the controller knows nothing of the
 // airframe), and for L1/MRAC the linear model (A_p, B_p) at trim plus the trim surfaces u_trim.
@@ -22,6 +23,8 @@
 // estimates (from the error at the start of the sample), filter, predictor; the predictor starts
 // at the first measurement (x̂(0) = x(0), NOTES §1). Forward-Euler adaptation is stable only for
 // dt below a/(Γ g² p φ²) per channel (NOTES §2); `adaptation_step_limit` reports that bound.
+// Continuous mode (`initial_state`, `output`, `state_derivative`): the same laws as ODEs for the
+// caller to integrate with the plant (the projection is then the smooth (18) without a clamp).
 
 #include <Eigen/Core>
 #include <string>
@@ -73,17 +76,39 @@ struct RateSignals {
   bool inversion_guarded = false;  ///< Gλ̂ (or B_p) was near-singular: the command was limited
 };
 
+/// The controller's dynamic states, in this order: x̂ (3), λ̂ (3), θ̂ (3), σ̂ (3), u_L1 (3).
+/// (u_L1 is the filter state; it stays 0 for the unfiltered ANDI/MRAC and for NDI.)
+using RateState = Eigen::Matrix<double, 15, 1>;
+inline constexpr int kRateStates = 15;
+
 class RateController {
  public:
   explicit RateController(RateControllerParams params);
 
-  /// One sample: returns the surface commands (rad). dt > 0 is the time since the last sample.
+  /// Sampled mode. One sample: returns the surface commands (rad). dt > 0 is the time since the
+  /// last sample. The first call sets x̂ = x (NOTES §1).
   Eigen::Vector3d update(const RateInput& in, double dt);
   const RateSignals& signals() const { return signals_; }
   const RateControllerParams& params() const { return p_; }
   const Eigen::Matrix3d& A_m() const { return A_m_; }
   const Eigen::Matrix3d& P() const { return P_; }
   void reset();
+
+  // Continuous mode: the caller integrates the states with the plant.
+  /// Nominal states with x̂ = x0 (λ̂ = 1, θ̂ = σ̂ = 0, u_L1 = 0).
+  RateState initial_state(const Eigen::Vector3d& x0) const;
+  /// The surface command u(state, input) (rad); fills `signals` when given.
+  Eigen::Vector3d output(const RateInput& in, const RateState& s,
+                         RateSignals* signals = nullptr) const;
+  /// The time derivative of the states, (17), (19) with the continuous projection, (15).
+  RateState state_derivative(const RateInput& in, const RateState& s) const;
+  /// The sampled mode's states, and setting them (the linearisation of the sampled loop
+  /// perturbs them); set_state marks the controller started.
+  RateState state() const;
+  void set_state(const RateState& z);
+  /// The baseline command with λ̂ = 1 (NDI (8) or the linear baseline): the reference
+  /// system's u_NDI,ref of (36)-(41).
+  Eigen::Vector3d nominal_baseline(const RateInput& in) const;
 
  private:
   bool adaptive() const { return p_.kind != ControllerKind::ndi; }
@@ -93,6 +118,14 @@ class RateController {
   bool linear_baseline() const {
     return p_.kind == ControllerKind::l1 || p_.kind == ControllerKind::mrac;
   }
+  const Eigen::Matrix3d& input_matrix(const RateInput& in) const {
+    return linear_baseline() ? p_.B_p : in.G1;
+  }
+  Eigen::Vector3d adaptive_command(const Eigen::Vector3d& lambda_hat,
+                                   const Eigen::Vector3d& eta_rest,
+                                   const Eigen::Vector3d& u_l1) const;
+  Eigen::Vector3d baseline(const RateInput& in, const Eigen::Vector3d& lambda_hat,
+                           bool& guarded) const;
 
   RateControllerParams p_;
   Eigen::Matrix3d A_m_, P_;

@@ -1,18 +1,42 @@
 #pragma once
-// Closed-loop simulation of the rate loop (first part of the `sim` module; NOTES §7).
+// Closed-loop simulation: the 6-DOF airframe with its (possibly shifting) CG, first-order
+// actuators, the rate controller (NDI, L1-ANDI, ANDI, L1, MRAC), optionally the integral-NDI
+// attitude loop on [α, β, φ], a throttle law, and the virtual reference system (NOTES §5, §7).
 //
-// Plant: the 12 rigid-body states of the airframe with its (possibly shifting) CG, plus one
-// first-order actuator state per channel (surfaces, throttles), integrated together by a
-// fixed-step classical RK4 at `plant_dt_s`. The controller is sampled every `controller_dt_s`
-// (zero-order hold of its surface commands); throttles are held at trim. Each sample the
-// controller receives the measured rates and the nominal model f1, G1 of (67) at the current
-// state (Δr = 0, nominal inertia: the CG shift reaches it only as a disturbance).
+// Integration: the 12 rigid-body states and one actuator state per channel (surfaces, throttles)
+// are advanced together by a fixed-step classical RK4 at `plant_dt_s`. The controller runs every
+// `controller_dt_s` (a whole multiple of the plant step):
+//   sampled mode    — the rate controller's laws are Euler-discretised at its sample time and
+//                     its surface commands held (zero-order hold) until the next sample;
+//   continuous mode — the rate controller's 15 states (rate_controller.hpp) are integrated by
+//                     the same RK4 with the plant, the surface command recomputed at every stage.
+// The attitude loop and the throttle law always run at the controller sample time (they are
+// 5-10 times slower than the rate loop; their integrals are Euler-integrated).
+//
+// The controller's nominal model: f1, G1 of (67) (and f2 of (64)) from the airframe at the
+// current state with Δr = 0 and the nominal mass and inertia; the CG shift reaches the controller
+// only as a disturbance. Commands: rate loop — [p, q, r] in rad/s (absolute; the trim rates are
+// zero); attitude loop — increments of [α, β, φ] from their trim values, rad.
+//
+// Throttle: `hold` keeps the trim lever; `airspeed_pi` holds the trim airspeed with
+//   δth = δth_trim + k_p (V_trim − V) + k_i ∫(V_trim − V) dt   (all engines alike, the integral
+// frozen while the lever is on a limit).
 //
 // Events: the CG moves from the trim offset to `cg_after_m` at `shift_time_s`, instantly or as a
 // linear ramp over `shift_ramp_s`; the rigid body uses J_O of the current offset (NOTES §6).
-// A run stops with status `diverged` (and the time) when a state becomes non-finite or leaves
+//
+// Reference system (NOTES §5, paper (36)-(41)), for the filtered controllers L1-ANDI and L1:
+// a second copy of the airframe, actuators, attitude loop and throttle law, flown by
+//   u_ref = u_base(x_ref) + u_L1,ref,   u̇_L1,ref = −K_D (u_L1,ref + δ(x_ref, t))   (C(s)/λ, λ = 1)
+// where u_base is the controller's baseline with λ̂ = 1 (NDI (8), or the linear baseline of L1)
+// and δ the true lumped disturbance: ω̇_true = f + G(δ_surf + δ), i.e. δ = G⁻¹(ω̇_true − f) − δ_surf
+// with f, G the controller's model and δ_surf the reference copy's surface positions. Both the
+// filter and δ are evaluated at the controller sample time (Euler, zero-order hold).
+//
+// Outcomes are statuses: `diverged` (with the time) when a state becomes non-finite or leaves
 // the envelope (|rates| > 5 rad/s, airspeed outside 0.3 … 3 × trim, altitude outside the ISA
-// range); `saturated` when a surface sat on a position limit for more than 1 s in total.
+// range), `saturated` when a surface sat on a position limit for more than `saturation_limit_s`
+// in total, `ok` otherwise.
 
 #include <Eigen/Core>
 #include <functional>
@@ -22,22 +46,60 @@
 #include "l1andi/airframe/actuators.hpp"
 #include "l1andi/airframe/airframe_model.hpp"
 #include "l1andi/airframe/trim.hpp"
+#include "l1andi/control/outer_loop.hpp"
 #include "l1andi/control/rate_controller.hpp"
+#include "l1andi/sim/commands.hpp"
 
 namespace l1andi::sim {
 
-/// Rate command x_cmd(t) in rad/s.
-using RateCommand = std::function<Eigen::Vector3d(double t_s)>;
+enum class LoopKind { rate, attitude };
+enum class ControllerMode { sampled, continuous };
+enum class ThrottleMode { hold, airspeed_pi };
+const char* to_string(LoopKind k);
+const char* to_string(ControllerMode m);
+const char* to_string(ThrottleMode m);
+
+struct ThrottlePi {
+  double kp_rad_per_m_s = 0.02;  ///< lever per airspeed error, rad/(m/s)
+  double ki_rad_per_m = 0.004;   ///< lever per integrated airspeed error, rad/m
+};
+
+/// The aircraft and its controller: what does not change between runs of a scenario.
+struct ClosedLoopSetup {
+  const airframe::AirframeModel* model = nullptr;
+  airframe::MassProperties mass;     ///< the true mass properties, with the trim's CG offset
+  airframe::MassProperties nominal;  ///< the controller's (its Δr is ignored)
+  airframe::OperatingPoint trim;
+  airframe::ActuatorSet actuators;
+  control::RateControllerParams rate;  ///< kind, gains; A_p, B_p, u_trim for L1 and MRAC
+  control::OuterLoopParams outer;
+};
+
+/// For the linear baselines (L1, MRAC): A_p, B_p of the controller's model (Δr = 0, nominal
+/// inertia) at the trim point and the trim surfaces, copied into `params`; other kinds unchanged.
+control::RateControllerParams with_linear_baseline(control::RateControllerParams params,
+                                                   const airframe::AirframeModel& model,
+                                                   const airframe::MassProperties& nominal,
+                                                   const airframe::OperatingPoint& trim);
 
 struct SimConfig {
   double duration_s = 20.0;
   double plant_dt_s = 1e-3;
   double controller_dt_s = 1e-3;
+  LoopKind loop = LoopKind::rate;
+  ControllerMode mode = ControllerMode::sampled;
+  ThrottleMode throttle = ThrottleMode::hold;
+  ThrottlePi throttle_pi;
+  std::vector<CommandSegment> commands;  ///< rate: p, q, r (rad/s); attitude: Δα, Δβ, Δφ (rad)
   Vec3 cg_after_m = Vec3::Zero();
   double shift_time_s = 1e30;    ///< never, by default
   double shift_ramp_s = 0.0;     ///< 0: instantaneous (the paper)
   bool ideal_actuators = false;  ///< surfaces follow the commands exactly (no lag, no limits)
-  int log_every = 10;            ///< log one sample in this many plant steps
+  bool reference_system = false;  ///< fly the reference system alongside (L1-ANDI and L1 only)
+  double saturation_limit_s = 1.0;
+  int log_every = 10;  ///< log one sample in this many plant steps
+  /// Called now and then with the simulated time (for progress lines); may be empty.
+  std::function<void(double t_s)> progress;
 };
 
 enum class RunStatus { ok, diverged, saturated };
@@ -45,9 +107,17 @@ const char* to_string(RunStatus s);
 
 struct LogSample {
   double t_s = 0.0;
-  airframe::StateVector x;
-  Eigen::Vector3d omega_cmd_rad_s, surfaces_rad, surface_cmd_rad;
+  airframe::StateVector x = airframe::StateVector::Zero();
+  Vec3 x2_rad = Vec3::Zero();           ///< [α, β, φ]
+  Vec3 x2_cmd_rad = Vec3::Zero();       ///< attitude commands (rate loop: the trim values)
+  Vec3 omega_cmd_rad_s = Vec3::Zero();  ///< rate command (the scenario's or the attitude loop's)
+  Vec3 surfaces_rad = Vec3::Zero(), surface_cmd_rad = Vec3::Zero();
+  double throttle = 0.0;  ///< first engine's lever position
   control::RateSignals signals;
+  // Reference system (zeros when it is not flown).
+  Vec3 reference_omega_rad_s = Vec3::Zero();  ///< x_ref
+  Vec3 reference_u_l1_rad = Vec3::Zero();     ///< u_L1,ref
+  Vec3 disturbance = Vec3::Zero();            ///< δ(x, t) of the flown aircraft (rad of surface)
 };
 
 struct SimResult {
@@ -55,18 +125,14 @@ struct SimResult {
   double end_time_s = 0.0;  ///< time reached (the divergence time for `diverged`)
   std::string reason;       ///< why it diverged or saturated
   double saturation_time_s = 0.0;
+  bool reference_system = false;  ///< the log carries the reference system
+  Vec3 x2_trim_rad = Vec3::Zero();  ///< [α, β, φ] at trim
   std::vector<LogSample> log;
 };
 
-/// Flies the rate loop from a trim point. `mass` is the true mass with the trim's CG offset,
-/// `nominal` the controller's model (its Δr is ignored). Outcomes are statuses, never throws
-/// (except for misuse: non-positive steps, a controller step not a multiple of the plant step).
-SimResult simulate_rate_loop(const airframe::AirframeModel& model,
-                             const airframe::MassProperties& mass,
-                             const airframe::MassProperties& nominal,
-                             const airframe::OperatingPoint& trim,
-                             const airframe::ActuatorSet& actuators,
-                             control::RateController& controller, const RateCommand& command,
-                             const SimConfig& config);
+/// Flies one run from the setup's trim point. Outcomes are statuses, never throws (except for
+/// misuse: non-positive steps, a controller step not a multiple of the plant step, a reference
+/// system for an unfiltered controller, a missing model).
+SimResult simulate(const ClosedLoopSetup& setup, const SimConfig& config);
 
 }  // namespace l1andi::sim

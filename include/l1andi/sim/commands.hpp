@@ -22,4 +22,8 @@ struct CommandSegment {
 /// outside 0…2 or negative durations.
 Eigen::Vector3d command_at(const std::vector<CommandSegment>& segments, double t_s);
 
+/// Time derivative of command_at (per second); 0 across the jump of a sharp edge. The attitude
+/// loop's feed-forward ẋ2,cmd of (68).
+Eigen::Vector3d command_rate_at(const std::vector<CommandSegment>& segments, double t_s);
+
 }  // namespace l1andi::sim

@@ -1,0 +1,90 @@
+#pragma once
+// Internal: the closed loop of closed_loop.hpp as a stepper whose whole state can be read and
+// written, shared by `simulate` and the linearisation of closed_loop_modes.hpp.
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+
+#include "l1andi/airframe/linearise.hpp"
+#include "l1andi/sim/closed_loop.hpp"
+
+namespace l1andi::sim::detail {
+
+/// Plant (12 rigid-body states + actuator positions) and, in continuous mode, the 15 rate
+/// controller states: at most 12 + 8 + 15 entries, kept off the heap.
+using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 40, 1>;
+
+/// One flown aircraft: its plant states, the held actuator commands, its attitude loop and the
+/// throttle integral.
+struct Flight {
+  Vec z;    ///< 12 rigid-body states, then one position per actuator channel
+  Vec cmd;  ///< actuator commands (surfaces, throttles), held between samples
+  control::OuterLoop outer;
+  double airspeed_integral_m = 0.0;  ///< ∫(V_trim − V) dt
+  Vec3 omega_cmd = Vec3::Zero(), x2_cmd = Vec3::Zero();
+  explicit Flight(const control::OuterLoopParams& p) : outer(p) {}
+};
+
+class Simulator {
+ public:
+  Simulator(const ClosedLoopSetup& setup, const SimConfig& config);
+
+  int channels() const { return nc_; }
+  long plant_steps_per_sample() const { return per_sample_; }
+  bool continuous() const { return config_.mode == ControllerMode::continuous; }
+  bool has_reference() const { return reference_.has_value(); }
+
+  /// Controller sample at time t: attitude loop, rate controller (sampled mode: its Euler step),
+  /// throttle law; and the same for the reference system.
+  void sample(double t);
+  /// One RK4 plant step from t (and the controller states in continuous mode).
+  void advance(double t);
+  /// Why the flown state (or the reference system's) is outside the envelope, or "".
+  std::string divergence() const;
+  /// Adds the plant step to the saturation time when a surface sits on a position limit.
+  bool surface_on_limit() const;
+  LogSample log_sample(double t) const;
+
+  Flight& flight() { return main_; }
+  const Flight& flight() const { return main_; }
+  control::RateController& controller() { return controller_; }
+  control::RateState& controller_state() { return controller_state_; }  ///< continuous mode
+
+ private:
+  airframe::Controls controls(const Vec& z, const Vec& cmd) const;
+  Vec3 cg_at(double t) const;
+  /// d/dt of the plant states under the actuator commands `cmd`.
+  Vec plant_derivative(double t, const Vec& z, const Vec& cmd) const;
+  /// The controller's input at plant state z with actuator commands cmd (the surface positions
+  /// are cmd's for ideal actuators).
+  control::RateInput rate_input(const Vec& z, const Vec& cmd, const Vec3& omega_cmd) const;
+  /// The controller's f, G (f1, G1 of (67); for the linear baselines A_p x − B_p u_trim, B_p).
+  void nominal_model(const control::RateInput& in, Vec3& f, Mat3& G) const;
+  /// δ = G⁻¹(ω̇_true − f) − δ_surf at the plant state z and time t.
+  Vec3 disturbance(double t, const Vec& z, const Vec& cmd, const control::RateInput& in) const;
+  /// The attitude loop (or the scenario's rate command) and the throttle law.
+  void outer_sample(double t, Flight& f) const;
+
+  const ClosedLoopSetup& setup_;
+  const SimConfig& config_;
+  control::RateController controller_;
+  control::RateState controller_state_ = control::RateState::Zero();
+  long per_sample_ = 1;
+  int nc_ = 0, engines_ = 0;
+  double V_trim_ = 0.0;
+  Vec3 x2_trim_ = Vec3::Zero();
+  Flight main_;
+  control::RateSignals continuous_signals_;
+  struct Reference {
+    Flight flight;
+    Vec3 u_l1 = Vec3::Zero();
+  };
+  std::optional<Reference> reference_;
+  Vec3 last_disturbance_ = Vec3::Zero();
+};
+
+/// [α, β, φ] of a plant state.
+Vec3 attitude_of(const airframe::StateVector& x);
+
+}  // namespace l1andi::sim::detail
