@@ -81,6 +81,17 @@ add_library(l1andi_sim
   src/sim/metrics.cpp)
 target_link_libraries(l1andi_sim PUBLIC l1andi_airframe l1andi_control)
 
+# Gain synthesis (issue 5): K_D, Gamma, Q under the L1-norm condition over the envelope, with
+# NLopt (ISRES then COBYLA) and Ipopt back ends; uncertainty bounds from the CG envelope.
+add_library(l1andi_tune
+  src/tune/optimiser_nlopt.cpp
+  src/tune/optimiser_ipopt.cpp
+  src/tune/l1_tuning.cpp
+  src/tune/envelope.cpp
+  src/tune/uncertainty.cpp)
+target_link_libraries(l1andi_tune PUBLIC l1andi_analysis l1andi_airframe l1andi_control
+                      PRIVATE NLopt::nlopt PkgConfig::IPOPT)
+
 # The `design` layer: JSON ⇄ typed inputs with JSON-pointer errors. Only it (and cli) read JSON.
 # The design schema is compiled into the program (one source of truth, see design_file.hpp).
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS designs/schema/design.schema.json)

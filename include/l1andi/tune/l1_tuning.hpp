@@ -1,0 +1,164 @@
+#pragma once
+// Gain synthesis for the L1-ANDI rate loop (issue 5): searches K_D, Γ, diag Q (and ω_p, ω_q, ω_r
+// when freed) for the best guaranteed performance under the L1-norm condition (16), at every
+// point of the envelope.
+//
+// Objective (bound): γ1/√Γ of (42)-(43) at the worst envelope point, with Θ_mimo (NOTES §5):
+//   γ1/√Γ = ‖C‖/(1 − ‖H1‖θ_b) · √(Θ/(λmin(P) Γ)),   ‖C‖_L1 = 1 for C = a/(s + a)
+// (positive impulse response a e^{−at} of unit integral), A_mᵀP + PA_m = −Q, λ_w = λmin.
+// Only ‖H1‖ depends on the envelope point (through G), so the worst point is the one with the
+// largest ‖H1‖, the same point that binds (16).
+//
+// Constraints, each a named entry "value ≤ limit" (or ≥, for lower limits) so that another one
+// (the closed-loop least damping ζ ≥ ζ_min of the linearised loop, once the sim module provides
+// it) is one more entry:
+//   condition(16)@POINT   ‖H1‖_L1,upper θ_b ≤ 1 − margin at λmin (certified upper bound; H1 (44))
+//   adaptation_step[i]    T_s ≤ fraction · a_i/(Γ g_i² P_ii φ²)   (forward-Euler limit, NOTES §2;
+//                         g_i = max over the envelope of |G_ii|; the minimum over i is
+//                         control::adaptation_step_limit)
+//   filter_bandwidth      λmin K_D ≤ fraction · (slowest surface actuator bandwidth)
+//
+// Structure worth knowing (derived, and visible in the results): the bound decreases in K_D
+// (through ‖H1‖) and in Γ·P (through λmin(P)Γ), so at the optimum filter_bandwidth and the
+// adaptation step of the stiffest channel are active. Γ and the scale of Q enter the bound,
+// the constraints and the adaptive law itself (Γ G P e) only through the product Γ·P, and
+// λmax(P)/λmin(Q) is scale-free: (Γ, Q) → (Γ/s, sQ) changes nothing, so Γ and Q are not
+// identifiable separately; compare Γ·λmin(P) between runs, or fix one of them (min = max).
+
+#include <Eigen/Core>
+#include <array>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "l1andi/analysis/l1_design.hpp"
+#include "l1andi/core/types.hpp"
+#include "l1andi/tune/optimiser.hpp"
+
+namespace l1andi::tune {
+
+/// A search interval of a positive parameter (searched in log space); min = max fixes it.
+struct Range {
+  double min = 0.0, max = 0.0;
+  bool fixed() const { return min == max; }
+};
+
+struct UncertaintyBounds {
+  double theta_b = 0.0, sigma_b = 0.0;  ///< bounds of ‖θ‖∞ and ‖σ‖∞ (Assumption 4)
+  double d_theta = 0.0, d_sigma = 0.0;  ///< bounds of ‖θ̇‖∞, ‖σ̇‖∞
+};
+
+/// The rate-loop parameters the tuner searches.
+struct Gains {
+  double K_D = 20.0;
+  double Gamma = 400.0;
+  Eigen::Vector3d q = Eigen::Vector3d(2.0, 5.0, 10.0);  ///< diag Q
+  Eigen::Vector3d omega_rad_s = Eigen::Vector3d(5.0, 5.0, 3.0);
+};
+
+/// One point of the envelope: the controller's input matrix G = G1 (67) at its trim.
+struct EnvelopePoint {
+  std::string name;
+  Vec3 cg_offset_m = Vec3::Zero();
+  Mat3 G = Mat3::Identity();
+};
+
+enum class Objective { bound, sim, mixed };
+const char* to_string(Objective o);
+
+struct TuningSpec {
+  Range K_D{1.0, 500.0}, Gamma{1.0, 1e5};
+  std::array<Range, 3> q{Range{0.1, 1000.0}, Range{0.1, 1000.0}, Range{0.1, 1000.0}};
+  std::optional<std::array<Range, 3>> omega_rad_s;  ///< absent: ω fixed at the start value
+  double lambda_min = 0.2;                          ///< λ_w of (16) and (43), in (0, 1]
+  UncertaintyBounds uncertainty;
+  double condition_margin = 0.1;           ///< (16) with ‖H1‖θ_b ≤ 1 − margin
+  double filter_bandwidth_fraction = 0.5;  ///< of the actuator bandwidth
+  double actuator_bandwidth_rad_s = 60.0;  ///< slowest surface actuator
+  double adaptation_step_fraction = 0.5;   ///< T_s ≤ fraction × Euler limit
+  double adaptation_regressor = 1.0;       ///< φ of NOTES §2 (‖x‖∞ bound, at least 1)
+  double sample_time_s = 1e-3;             ///< controller sample time T_s
+  Objective objective = Objective::bound;
+  Backend backend = Backend::nlopt;
+  unsigned long seed = 1;
+  int max_evaluations = 3000;
+  /// Relative tolerance of the certified L1 norms inside the search; the returned point is
+  /// re-certified at final_tolerance. Upper bounds at a looser tolerance are still rigorous (only
+  /// wider), so the search judges (16) conservatively.
+  double inner_tolerance = 1e-7;
+  double final_tolerance = 1e-9;
+
+  /// Throws l1andi::Error whose subject is the field name (K_D, Gamma, Q_diag, omega_rad_s,
+  /// lambda_min, condition_margin, …).
+  void validate() const;
+};
+
+/// One constraint at one point: value ≤ limit (upper) or value ≥ limit (lower, for ζ ≥ ζ_min).
+struct ConstraintValue {
+  std::string name;
+  double value = 0.0, limit = 0.0;
+  bool lower_limit = false;
+  /// Scaled violation, ≤ 0 when met: value/limit − 1 (upper) or 1 − value/limit (lower).
+  double normalised() const { return lower_limit ? 1.0 - value / limit : value / limit - 1.0; }
+};
+
+/// Everything the tuner knows about one set of gains.
+struct TuningFigures {
+  Gains gains;
+  double objective = 0.0;       ///< γ1/√Γ at the worst point; +inf when (16) fails there
+  double h1_worst = 0.0;        ///< largest ‖H1‖_L1 (best estimate) over the envelope
+  double h1_worst_upper = 0.0;  ///< its certified upper bound
+  std::string worst_point;
+  double condition_value = 0.0;        ///< h1_worst θ_b
+  double condition_value_upper = 0.0;  ///< h1_worst_upper θ_b
+  double Theta = 0.0, lambda_min_P = 0.0, bound35 = 0.0, gamma1 = 0.0;
+  std::vector<ConstraintValue> constraints;
+  double max_normalised_violation() const;
+};
+
+/// The figures of `gains` over the envelope with L1 norms at `tolerance`.
+TuningFigures evaluate_gains(const TuningSpec& spec, const std::vector<EnvelopePoint>& points,
+                             const Gains& gains, double tolerance);
+
+/// Per-channel forward-Euler limit a_i/(Γ g_i² P_ii φ²) of NOTES §2 (s), g_i = max_k |G_k,ii|.
+Eigen::Vector3d adaptation_step_limits(const Gains& g, const std::vector<EnvelopePoint>& points,
+                                       double regressor);
+
+enum class TuneStatus { converged, max_evaluations, infeasible, stopped };
+const char* to_string(TuneStatus s);
+
+/// One logged evaluation (every call of the objective, finite-difference probes included).
+struct EvaluationRecord {
+  int index = 0;
+  Gains gains;
+  double objective = 0.0;           ///< γ1/√Γ (+inf when (16) fails)
+  std::vector<double> constraints;  ///< normalised, in the order of TuneResult::constraint_names
+};
+
+struct TuneResult {
+  TuneStatus status = TuneStatus::stopped;
+  Backend backend = Backend::nlopt;
+  std::string message;          ///< the back end's last word; for `infeasible`, what cannot be met
+  TuningFigures before, after;  ///< certified at final_tolerance
+  analysis::L1DesignAnalysis analysis_after;    ///< analyse_l1_design at the worst point
+  std::vector<std::string> active_constraints;  ///< within 1e-3 of their limit, and bounds hit
+  std::string infeasible_constraint;
+  double infeasible_violation = 0.0;  ///< value − limit of that constraint (its own unit)
+  std::vector<std::string> constraint_names;
+  std::vector<EvaluationRecord> history;
+  int evaluations = 0;
+  double seconds = 0.0;
+};
+
+struct TuneCallbacks {
+  /// Called after every evaluation with its count and the best feasible objective so far.
+  std::function<void(int evaluations, double best_objective)> progress;
+};
+
+/// Tunes from `start` (clamped into the ranges). Outcomes are statuses; throws l1andi::Error
+/// only for misuse (invalid spec, no envelope points, objective other than `bound`).
+TuneResult tune(const TuningSpec& spec, const std::vector<EnvelopePoint>& points,
+                const Gains& start, const TuneCallbacks& callbacks = {});
+
+}  // namespace l1andi::tune

@@ -1,0 +1,364 @@
+#include "l1andi/tune/l1_tuning.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "l1andi/core/error.hpp"
+#include "l1andi/lti/l1_norm.hpp"
+
+namespace l1andi::tune {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr const char* kChannel[3] = {"p", "q", "r"};
+// The search meets every constraint with this normalised backoff, so that the point it returns
+// meets the constraints themselves despite the local stage's own feasibility tolerance.
+constexpr double kBackoff = 1e-6;
+// Active: within 0.1 % of the limit (normalised), or a variable within 1e-4 of a bound in log.
+constexpr double kActive = 1e-3;
+constexpr double kActiveBound = 1e-4;
+
+void require_range(const Range& r, const std::string& name) {
+  if (!(std::isfinite(r.min) && std::isfinite(r.max) && r.min > 0.0 && r.max >= r.min)) {
+    std::ostringstream os;
+    os << name << " range must satisfy 0 < min <= max, got [" << r.min << ", " << r.max << "]";
+    throw Error(name, os.str());
+  }
+}
+
+void require_positive(double v, const std::string& name, bool allow_zero = false) {
+  if (!(std::isfinite(v) && (allow_zero ? v >= 0.0 : v > 0.0))) {
+    std::ostringstream os;
+    os << name << " must be a finite number " << (allow_zero ? ">= 0" : "> 0") << ", got " << v;
+    throw Error(name, os.str());
+  }
+}
+
+// ‖H1‖_L1 (best estimate and certified upper) at every envelope point for one filter bandwidth
+// a = λmin K_D and one A_m; Γ and Q do not enter H1 (44), so the Ipopt sweeps over them and the
+// ISRES/COBYLA steps that change only Γ, Q reuse the norms.
+struct H1Norms {
+  std::vector<double> value, upper;
+};
+using H1Key = std::array<double, 4>;
+using H1Cache = std::map<H1Key, H1Norms>;
+
+H1Norms h1_norms(const TuningSpec& spec, const std::vector<EnvelopePoint>& points, const Gains& g,
+                 double tol, H1Cache* cache) {
+  const H1Key key{spec.lambda_min * g.K_D, g.omega_rad_s(0), g.omega_rad_s(1), g.omega_rad_s(2)};
+  if (cache != nullptr) {
+    if (auto it = cache->find(key); it != cache->end()) return it->second;
+  }
+  lti::L1NormOptions opt;
+  opt.relative_tolerance = tol;
+  const Eigen::MatrixXd A_m = (-g.omega_rad_s).asDiagonal();  // (72)
+  H1Norms n;
+  for (const EnvelopePoint& pt : points) {
+    const lti::L1NormResult r =
+        lti::l1_norm(analysis::h1_system(A_m, pt.G, spec.lambda_min * g.K_D), opt);
+    n.value.push_back(r.value);
+    n.upper.push_back(r.upper);
+  }
+  if (cache != nullptr) {
+    if (cache->size() > 4096) cache->clear();
+    (*cache)[key] = n;
+  }
+  return n;
+}
+
+TuningFigures figures(const TuningSpec& spec, const std::vector<EnvelopePoint>& points,
+                      const Gains& g, double tol, H1Cache* cache) {
+  TuningFigures f;
+  f.gains = g;
+  const UncertaintyBounds& u = spec.uncertainty;
+  const H1Norms n = h1_norms(spec, points, g, tol, cache);
+  std::size_t worst = 0;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (n.value[k] > n.value[worst]) worst = k;
+  }
+  f.h1_worst = n.value[worst];
+  f.h1_worst_upper = *std::max_element(n.upper.begin(), n.upper.end());
+  f.worst_point = points[worst].name;
+  f.condition_value = f.h1_worst * u.theta_b;
+  f.condition_value_upper = f.h1_worst_upper * u.theta_b;
+
+  // P of A_mᵀP + PA_m = −Q for diagonal A_m = −diag(ω) and diagonal Q: P = diag(q_i/(2ω_i)).
+  const Eigen::Vector3d P = g.q.cwiseQuotient(2.0 * g.omega_rad_s);
+  f.lambda_min_P = P.minCoeff();
+  const double m = 3.0, lam = spec.lambda_min;
+  const double drift = u.theta_b * u.d_theta + u.sigma_b * u.d_sigma;
+  f.Theta =
+      m * ((1.0 - lam) * (1.0 - lam) + 4.0 * u.theta_b * u.theta_b + 4.0 * u.sigma_b * u.sigma_b) +
+      4.0 * m * (P.maxCoeff() / g.q.minCoeff()) * drift;  // Θ_mimo, NOTES §5
+  const double root = std::sqrt(f.Theta / f.lambda_min_P);
+  f.bound35 = root / std::sqrt(g.Gamma);                                         // (35)
+  f.gamma1 = f.condition_value < 1.0 ? root / (1.0 - f.condition_value) : kInf;  // (43), ‖C‖ = 1
+  f.objective = f.gamma1 / std::sqrt(g.Gamma);                                   // (42)
+
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    f.constraints.push_back(
+        {"condition(16)@" + points[k].name, n.upper[k] * u.theta_b, 1.0 - spec.condition_margin});
+  }
+  const Eigen::Vector3d limits = adaptation_step_limits(g, points, spec.adaptation_regressor);
+  for (int i = 0; i < 3; ++i) {
+    f.constraints.push_back({std::string("adaptation_step[") + kChannel[i] + "]",
+                             spec.sample_time_s, spec.adaptation_step_fraction * limits(i)});
+  }
+  f.constraints.push_back({"filter_bandwidth", spec.lambda_min * g.K_D,
+                           spec.filter_bandwidth_fraction * spec.actuator_bandwidth_rad_s});
+  return f;
+}
+
+// The free variables: K_D, Γ, q1..q3 and (when freed) ω_p, ω_q, ω_r, each searched as its log.
+struct Variable {
+  std::string name;
+  Range range;
+  double* (*field)(Gains&, int);
+  int index;
+};
+
+std::vector<Variable> variables(const TuningSpec& spec) {
+  std::vector<Variable> v;
+  v.push_back({"K_D", spec.K_D, [](Gains& g, int) { return &g.K_D; }, 0});
+  v.push_back({"Gamma", spec.Gamma, [](Gains& g, int) { return &g.Gamma; }, 0});
+  for (int i = 0; i < 3; ++i) {
+    v.push_back({"Q_diag[" + std::to_string(i) + "]", spec.q[i],
+                 [](Gains& g, int k) { return &g.q(k); }, i});
+  }
+  if (spec.omega_rad_s) {
+    for (int i = 0; i < 3; ++i) {
+      v.push_back({"omega_rad_s[" + std::to_string(i) + "]", (*spec.omega_rad_s)[i],
+                   [](Gains& g, int k) { return &g.omega_rad_s(k); }, i});
+    }
+  }
+  return v;
+}
+
+// The smooth objective the back ends see: ln(γ1/√Γ) with 1/(1 − c) continued below
+// y0 = margin/2 by 1/(y0 e^{(y − y0)/y0}) (value and slope continuous), so that it stays finite
+// and smooth where (16) fails; on the feasible set (y ≥ margin) it is ln γ1/√Γ exactly.
+double search_objective(const TuningFigures& f, double margin) {
+  const double y = 1.0 - f.condition_value, y0 = 0.5 * margin;
+  const double log_inverse = y >= y0 ? -std::log(y) : -(std::log(y0) + (y - y0) / y0);
+  return log_inverse + 0.5 * std::log(f.Theta / (f.lambda_min_P * f.gains.Gamma));
+}
+
+}  // namespace
+
+const char* to_string(Objective o) {
+  switch (o) {
+    case Objective::sim:
+      return "sim";
+    case Objective::mixed:
+      return "mixed";
+    default:
+      return "bound";
+  }
+}
+
+const char* to_string(TuneStatus s) {
+  switch (s) {
+    case TuneStatus::converged:
+      return "converged";
+    case TuneStatus::max_evaluations:
+      return "max_evaluations";
+    case TuneStatus::infeasible:
+      return "infeasible";
+    default:
+      return "stopped";
+  }
+}
+
+void TuningSpec::validate() const {
+  require_range(K_D, "K_D");
+  require_range(Gamma, "Gamma");
+  for (const Range& r : q) require_range(r, "Q_diag");
+  if (omega_rad_s) {
+    for (const Range& r : *omega_rad_s) require_range(r, "omega_rad_s");
+  }
+  if (!(std::isfinite(lambda_min) && lambda_min > 0.0 && lambda_min <= 1.0)) {
+    throw Error("lambda_min", "lambda_min must be in (0, 1], got " + std::to_string(lambda_min));
+  }
+  require_positive(uncertainty.theta_b, "theta_b", true);
+  require_positive(uncertainty.sigma_b, "sigma_b", true);
+  require_positive(uncertainty.d_theta, "d_theta", true);
+  require_positive(uncertainty.d_sigma, "d_sigma", true);
+  if (!(condition_margin >= 0.0 && condition_margin < 1.0)) {
+    throw Error("condition_margin",
+                "condition_margin must be in [0, 1), got " + std::to_string(condition_margin));
+  }
+  require_positive(filter_bandwidth_fraction, "filter_bandwidth_fraction");
+  require_positive(actuator_bandwidth_rad_s, "actuator_bandwidth_rad_s");
+  require_positive(adaptation_step_fraction, "adaptation_step_fraction");
+  require_positive(adaptation_regressor, "adaptation_regressor");
+  require_positive(sample_time_s, "sample_time_s");
+  if (max_evaluations < 10) {
+    throw Error("max_evaluations",
+                "max_evaluations must be >= 10, got " + std::to_string(max_evaluations));
+  }
+  require_positive(inner_tolerance, "inner_tolerance");
+  require_positive(final_tolerance, "final_tolerance");
+}
+
+double TuningFigures::max_normalised_violation() const {
+  double v = -kInf;
+  for (const ConstraintValue& c : constraints) v = std::max(v, c.normalised());
+  return v;
+}
+
+Eigen::Vector3d adaptation_step_limits(const Gains& g, const std::vector<EnvelopePoint>& points,
+                                       double regressor) {
+  const double phi = std::max(regressor, 1.0);
+  Eigen::Vector3d out;
+  for (int i = 0; i < 3; ++i) {
+    double gi = 0.0;
+    for (const EnvelopePoint& pt : points) gi = std::max(gi, std::abs(pt.G(i, i)));
+    const double p_ii = g.q(i) / (2.0 * g.omega_rad_s(i));
+    out(i) = gi > 0.0 ? g.omega_rad_s(i) / (g.Gamma * gi * gi * p_ii * phi * phi) : kInf;
+  }
+  return out;
+}
+
+TuningFigures evaluate_gains(const TuningSpec& spec, const std::vector<EnvelopePoint>& points,
+                             const Gains& gains, double tolerance) {
+  if (points.empty()) throw Error("envelope", "the envelope has no points");
+  return figures(spec, points, gains, tolerance, nullptr);
+}
+
+TuneResult tune(const TuningSpec& spec, const std::vector<EnvelopePoint>& points,
+                const Gains& start, const TuneCallbacks& callbacks) {
+  const auto t0 = std::chrono::steady_clock::now();
+  spec.validate();
+  if (points.empty()) throw Error("envelope", "the envelope has no points");
+  if (spec.objective != Objective::bound) {
+    throw Error("objective", std::string("objective '") + to_string(spec.objective) +
+                                 "' needs the simulation scenarios, which are not available yet; "
+                                 "use 'bound'");
+  }
+  TuneResult res;
+  res.backend = spec.backend;
+
+  const std::vector<Variable> all = variables(spec);
+  std::vector<Variable> free;
+  Gains base = start;
+  for (const Variable& v : all) {
+    double* x = v.field(base, v.index);
+    *x = std::clamp(*x, v.range.min, v.range.max);
+    if (!v.range.fixed()) free.push_back(v);
+  }
+  auto gains_of = [&](const Eigen::VectorXd& y) {
+    Gains g = base;
+    for (std::size_t k = 0; k < free.size(); ++k) {
+      *free[k].field(g, free[k].index) = std::exp(y(static_cast<Eigen::Index>(k)));
+    }
+    return g;
+  };
+
+  H1Cache cache;
+  const TuningFigures start_figures = figures(spec, points, base, spec.inner_tolerance, &cache);
+  for (const ConstraintValue& c : start_figures.constraints) res.constraint_names.push_back(c.name);
+  double best = kInf;
+
+  Gains tuned = base;
+  OptimiserResult opt;
+  if (!free.empty()) {
+    OptimisationProblem p;
+    const Eigen::Index n = static_cast<Eigen::Index>(free.size());
+    p.lower.resize(n);
+    p.upper.resize(n);
+    p.start.resize(n);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const Variable& v = free[static_cast<std::size_t>(k)];
+      p.lower(k) = std::log(v.range.min);
+      p.upper(k) = std::log(v.range.max);
+      p.start(k) = std::clamp(std::log(*v.field(base, v.index)), p.lower(k), p.upper(k));
+    }
+    p.constraint_names = res.constraint_names;
+    p.evaluate = [&](const Eigen::VectorXd& y) {
+      const TuningFigures f = figures(spec, points, gains_of(y), spec.inner_tolerance, &cache);
+      ProblemValues v;
+      v.objective = search_objective(f, spec.condition_margin);
+      v.constraints.resize(static_cast<Eigen::Index>(f.constraints.size()));
+      EvaluationRecord rec;
+      rec.index = static_cast<int>(res.history.size());
+      rec.gains = f.gains;
+      rec.objective = f.objective;
+      for (std::size_t i = 0; i < f.constraints.size(); ++i) {
+        rec.constraints.push_back(f.constraints[i].normalised());
+        v.constraints(static_cast<Eigen::Index>(i)) = f.constraints[i].normalised() + kBackoff;
+      }
+      if (v.max_constraint() <= 0.0) best = std::min(best, f.objective);
+      res.history.push_back(std::move(rec));
+      if (callbacks.progress) callbacks.progress(static_cast<int>(res.history.size()), best);
+      return v;
+    };
+    OptimiserOptions oo;
+    oo.max_evaluations = spec.max_evaluations;
+    oo.seed = spec.seed;
+    opt = minimise(spec.backend, p, oo);
+    tuned = gains_of(opt.y);
+    res.message = opt.message;
+  } else {
+    opt.status = OptimiserStatus::converged;
+    res.message = "every variable is fixed: nothing to search";
+  }
+
+  // Re-certify both points at the final tolerance, without the cache.
+  res.before = figures(spec, points, start, spec.final_tolerance, nullptr);
+  res.after = figures(spec, points, tuned, spec.final_tolerance, nullptr);
+  res.evaluations = static_cast<int>(res.history.size());
+
+  const auto worst_it = std::max_element(res.after.constraints.begin(), res.after.constraints.end(),
+                                         [](const ConstraintValue& a, const ConstraintValue& b) {
+                                           return a.normalised() < b.normalised();
+                                         });
+  if (worst_it->normalised() > 0.0) {
+    res.status = TuneStatus::infeasible;
+    res.infeasible_constraint = worst_it->name;
+    res.infeasible_violation = worst_it->lower_limit ? worst_it->limit - worst_it->value
+                                                     : worst_it->value - worst_it->limit;
+    std::ostringstream os;
+    os << "no point meets every constraint within the bounds; the least violated one found "
+          "exceeds "
+       << worst_it->name << ": " << worst_it->value << (worst_it->lower_limit ? " < " : " > ")
+       << worst_it->limit << " (" << opt.message << ")";
+    res.message = os.str();
+  } else {
+    res.status = opt.status == OptimiserStatus::converged         ? TuneStatus::converged
+                 : opt.status == OptimiserStatus::max_evaluations ? TuneStatus::max_evaluations
+                                                                  : TuneStatus::stopped;
+  }
+  for (const ConstraintValue& c : res.after.constraints) {
+    if (c.normalised() > -kActive) res.active_constraints.push_back(c.name);
+  }
+  for (const Variable& v : free) {
+    const double y = std::log(*v.field(tuned, v.index));
+    if (y > std::log(v.range.max) - kActiveBound) res.active_constraints.push_back(v.name + " max");
+    if (y < std::log(v.range.min) + kActiveBound) res.active_constraints.push_back(v.name + " min");
+  }
+
+  // The full analysis at the worst point, for the report and the consistency checks.
+  analysis::L1DesignInputs in;
+  const auto wp = std::find_if(points.begin(), points.end(), [&](const EnvelopePoint& p) {
+    return p.name == res.after.worst_point;
+  });
+  in.A_m = (-tuned.omega_rad_s).asDiagonal();
+  in.G = wp->G;
+  in.K_D = tuned.K_D;
+  in.lambda_min = spec.lambda_min;
+  in.Gamma = tuned.Gamma;
+  in.Q = tuned.q.asDiagonal();
+  in.theta_b = spec.uncertainty.theta_b;
+  in.sigma_b = spec.uncertainty.sigma_b;
+  in.d_theta = spec.uncertainty.d_theta;
+  in.d_sigma = spec.uncertainty.d_sigma;
+  res.analysis_after = analysis::analyse_l1_design(in, spec.final_tolerance);
+  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace l1andi::tune
