@@ -77,6 +77,7 @@ target_link_libraries(l1andi_control PUBLIC l1andi_core)
 # Closed-loop simulation (plant + actuators + sampled controller, events, divergence detection).
 add_library(l1andi_sim
   src/sim/closed_loop.cpp
+  src/sim/closed_loop_modes.cpp
   src/sim/commands.cpp
   src/sim/metrics.cpp)
 target_link_libraries(l1andi_sim PUBLIC l1andi_airframe l1andi_control)
@@ -102,17 +103,30 @@ find_package(valijson REQUIRED)
 add_library(l1andi_design
   src/design/json_input.cpp
   src/design/lti_files.cpp
-  src/design/design_file.cpp)
-target_link_libraries(l1andi_design PUBLIC l1andi_analysis l1andi_airframe l1andi_control nlohmann_json::nlohmann_json
+  src/design/design_file.cpp
+  src/design/scenarios.cpp
+  src/design/tuning_section.cpp)
+target_link_libraries(l1andi_design PUBLIC l1andi_analysis l1andi_airframe l1andi_control l1andi_sim
+                      l1andi_tune nlohmann_json::nlohmann_json
                       PRIVATE valijson)
+
+# Running a design's scenarios (trim once, fly, measure): simulate, campaigns, the tuner.
+add_library(l1andi_app
+  src/app/scenario_run.cpp)
+target_link_libraries(l1andi_app PUBLIC l1andi_design l1andi_sim)
 
 # The `report` layer: JSON results and atomic output files. Only it writes documents.
 add_library(l1andi_report
-  src/report/json_results.cpp)
-target_link_libraries(l1andi_report PUBLIC l1andi_analysis l1andi_airframe nlohmann_json::nlohmann_json)
+  src/report/json_results.cpp
+  src/report/simulation_results.cpp
+  src/report/tune_json.cpp)
+target_link_libraries(l1andi_report PUBLIC l1andi_analysis l1andi_airframe l1andi_app l1andi_tune
+                      nlohmann_json::nlohmann_json)
 
 add_executable(l1andi
-  src/cli/main.cpp)
+  src/cli/main.cpp
+  src/cli/simulate_command.cpp
+  src/cli/tune_command.cpp)
 # GCC 12 reports -Warray-bounds/-Wrestrict false positives inside inlined nlohmann_json and
 # libstdc++ string code (GCC bugs 105329, 106199); they are not in our code.
 set(L1ANDI_JSON_WARNING_FIXES -Wno-array-bounds -Wno-restrict -Wno-stringop-overflow)

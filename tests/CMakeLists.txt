@@ -61,3 +61,9 @@ l1andi_add_test(cli_tests
   cli/trim_cli_test.cpp)
 add_dependencies(cli_tests l1andi)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)
+
+l1andi_add_test(tune_tests
+  tune/optimiser_test.cpp
+  tune/l1_tuning_test.cpp
+  tune/shipped_design_test.cpp)
+target_link_libraries(tune_tests PRIVATE l1andi_tune l1andi_design l1andi_report)

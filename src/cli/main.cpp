@@ -20,6 +20,8 @@
 #include "l1andi/lti/hinf_norm.hpp"
 #include "l1andi/lti/l1_norm.hpp"
 #include "l1andi/report/json_results.hpp"
+#include "simulate_command.hpp"
+#include "tune_command.hpp"
 
 namespace {
 
@@ -221,6 +223,11 @@ int main(int argc, char** argv) {
   schema->add_flag("--markdown", markdown,
                    "print the reference documentation (docs/design-file.md) instead");
 
+  l1andi::cli::TuneOptions tuo;
+  CLI::App* tune_cmd = l1andi::cli::add_tune_command(app, tuo);
+  l1andi::cli::SimulateOptions so;
+  CLI::App* simulate_cmd = l1andi::cli::add_simulate_command(app, so);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -238,6 +245,8 @@ int main(int argc, char** argv) {
     if (l1->parsed()) return run_l1norm(l1o);
     if (bounds->parsed()) return run_bounds(bo);
     if (trim->parsed()) return run_trim(to);
+    if (tune_cmd->parsed()) return l1andi::cli::run_tune(tuo);
+    if (simulate_cmd->parsed()) return l1andi::cli::run_simulate(so);
     if (schema->parsed()) {
       std::cout << (markdown ? l1andi::design::design_schema_markdown()
                              : l1andi::design::design_schema_text());

@@ -55,6 +55,9 @@ const nlohmann::json* schema_node(const std::vector<std::string>& tokens) {
       node = resolve(&node->at("properties").at(t));
     } else if (node->contains("items")) {
       node = resolve(&node->at("items"));
+    } else if (node->contains("additionalProperties") &&
+               node->at("additionalProperties").is_object()) {
+      node = resolve(&node->at("additionalProperties"));
     } else {
       return nullptr;
     }
@@ -262,6 +265,7 @@ Design read_design(const std::string& path, const std::vector<Override>& overrid
       throw InputError(path, "/controller/outer/" + e.subject(), e.what());
     }
   }
+  read_scenarios(doc, path, d);
   d.actuator_set = doc.at("actuators").at("set").get<std::string>();
   d.actuator_channels = doc.at("actuators").value("channels", nlohmann::json::object());
   try {
@@ -327,6 +331,11 @@ std::string design_schema_markdown() {
         while (n->contains("$ref")) {
           n = &s.at(nlohmann::json::json_pointer(n->at("$ref").get<std::string>().substr(1)));
         }
+        // Maps (`/scenarios/NAME`) and arrays of objects (`…/commands/N`) document their members.
+        if (n->contains("additionalProperties") && n->at("additionalProperties").is_object()) {
+          walk(n->at("additionalProperties"), prefix + "/NAME");
+        }
+        if (n->contains("items") && n->at("items").is_object()) walk(n->at("items"), prefix + "/N");
         if (!n->contains("properties")) return;
         const nlohmann::json required = n->value("required", nlohmann::json::array());
         for (const auto& [key, child] : n->at("properties").items()) {

@@ -128,6 +128,7 @@ TEST_F(DesignFile, OptionalKeysTakeTheDefaultsTheSchemaDocuments) {
   doc["flight_condition"].erase("flight_path_deg");
   doc["flight_condition"].erase("trim_closing");
   doc["cg"].erase("shift_m");
+  doc.erase("scenarios");  // their CG shifts default to /cg/shift_m (see ScenarioShiftNeedsATarget)
   const Design d = read_design(write_design(doc));
   // The defaults stated in the schema's descriptions (docs/design-file.md).
   EXPECT_EQ(d.description, "");
@@ -669,6 +670,13 @@ void collect_paths(const json& schema, const json& node, const std::string& pref
   while (n->contains("$ref")) {
     n = &schema.at(json::json_pointer(n->at("$ref").get<std::string>().substr(1)));
   }
+  // Maps and arrays of objects are documented through a placeholder token.
+  if (n->contains("additionalProperties") && n->at("additionalProperties").is_object()) {
+    collect_paths(schema, n->at("additionalProperties"), prefix + "/NAME", out);
+  }
+  if (n->contains("items") && n->at("items").is_object()) {
+    collect_paths(schema, n->at("items"), prefix + "/N", out);
+  }
   if (!n->contains("properties")) return;
   for (const auto& [key, child] : n->at("properties").items()) {
     out.push_back(prefix + "/" + key);
@@ -725,4 +733,79 @@ TEST(DesignController, InvalidControllerValuesNameTheirKey) {
 }
 
 }  // namespace
+// ---- Scenarios (/scenarios, schema #/definitions/scenario) -------------------------------------
+
+constexpr double kDegRad = 3.14159265358979323846 / 180.0;
+
+TEST_F(DesignFile, ReadsTheShippedScenariosInSiUnits) {
+  const Design d = read_design(kCruisePath);
+  const ScenarioSpec& a = find_scenario(d, "cg_shift_wings_level");
+  EXPECT_EQ(a.config.loop, sim::LoopKind::rate);
+  EXPECT_EQ(a.config.duration_s, 20.0);
+  EXPECT_EQ(a.config.shift_time_s, 12.0);
+  EXPECT_EQ(a.config.shift_ramp_s, 0.0);
+  EXPECT_EQ(a.config.cg_after_m, Vec3(0.2, 0.3, 0.25));  // /cg/shift_m, the default target
+  EXPECT_EQ(a.config.controller_dt_s, 1e-3);
+  EXPECT_EQ(a.config.plant_dt_s, 1e-3);
+  EXPECT_EQ(a.controllers.size(), 5u);
+  EXPECT_TRUE(a.config.reference_system);
+  EXPECT_EQ(a.metrics_event_s, 12.0);  // the shift time
+  EXPECT_TRUE(a.config.commands.empty());
+
+  const ScenarioSpec& b = find_scenario(d, "rate_commands");
+  ASSERT_EQ(b.config.commands.size(), 4u);
+  const sim::CommandSegment& p = b.config.commands[0];
+  EXPECT_EQ(p.shape, sim::CommandSegment::Shape::doublet);
+  EXPECT_EQ(p.channel, 0);
+  EXPECT_DOUBLE_EQ(p.amplitude, 3.0 * kDegRad);  // deg/s in the file, rad/s here
+  EXPECT_EQ(b.config.throttle, sim::ThrottleMode::airspeed_pi);
+  EXPECT_EQ(b.config.throttle_pi.kp_rad_per_m_s, 0.02);
+  EXPECT_EQ(b.config.throttle_pi.ki_rad_per_m, 0.004);
+
+  const ScenarioSpec& dd = find_scenario(d, "attitude_commands");
+  EXPECT_EQ(dd.config.loop, sim::LoopKind::attitude);
+  EXPECT_EQ(dd.config.commands.at(1).channel, 2);  // phi
+  EXPECT_DOUBLE_EQ(dd.config.commands.at(1).amplitude, 5.0 * kDegRad);
+  EXPECT_EQ(dd.config.shift_time_s, 6.0);
+}
+
+TEST_F(DesignFile, ScenarioShiftWithoutATargetNamesTheKey) {
+  json doc = cruise_doc();
+  doc["cg"].erase("shift_m");
+  const InputError e = read_error(doc);
+  EXPECT_EQ(e.pointer().rfind("/scenarios/", 0), 0u) << e.what();
+  EXPECT_NE(e.pointer().find("/cg_shift/to_m"), std::string::npos) << e.what();
+}
+
+TEST_F(DesignFile, ScenarioChannelOfTheOtherLoopIsAnError) {
+  json doc = cruise_doc();
+  doc["scenarios"]["attitude_commands"]["commands"][0]["channel"] = "q";
+  const InputError e = read_error(doc);
+  EXPECT_EQ(e.pointer(), "/scenarios/attitude_commands/commands/0/channel");
+  EXPECT_NE(e.message().find("alpha, beta or phi"), std::string::npos) << e.what();
+}
+
+TEST_F(DesignFile, ScenarioPlantStepMustDivideTheSampleTime) {
+  json doc = cruise_doc();
+  doc["scenarios"]["rate_commands"]["plant_step_s"] = 0.0003;
+  const InputError e = read_error(doc);
+  EXPECT_EQ(e.pointer(), "/scenarios/rate_commands/plant_step_s");
+}
+
+TEST_F(DesignFile, ScenarioSchemaViolationsNameTheMember) {
+  json doc = cruise_doc();
+  doc["scenarios"]["rate_commands"]["loop"] = "pitch";
+  EXPECT_EQ(read_error(doc).pointer(), "/scenarios/rate_commands/loop");
+  doc = cruise_doc();
+  doc["scenarios"]["Bad-Name"] = doc["scenarios"]["rate_commands"];
+  EXPECT_EQ(read_error(doc).pointer(), "/scenarios/Bad-Name");
+}
+
+TEST_F(DesignFile, UnknownScenarioListsTheKnownOnes) {
+  const Design d = read_design(kCruisePath);
+  const InputError e = catch_input_error([&] { (void)find_scenario(d, "loop_the_loop"); });
+  EXPECT_EQ(e.pointer(), "/scenarios");
+  EXPECT_NE(e.message().find("cg_shift_wings_level"), std::string::npos) << e.what();
+}
+
 }  // namespace l1andi::design

@@ -17,6 +17,7 @@
 #include "l1andi/control/outer_loop.hpp"
 #include "l1andi/control/rate_controller.hpp"
 #include "l1andi/core/types.hpp"
+#include "l1andi/sim/closed_loop.hpp"
 
 namespace l1andi::design {
 
@@ -35,6 +36,15 @@ struct CgConfig {
   Vec3 envelope_min_m = Vec3::Zero(), envelope_max_m = Vec3::Zero();
 };
 
+/// One entry of /scenarios: the simulation settings with commands in rad/s or rad.
+struct ScenarioSpec {
+  std::string name, description, paper_figures;
+  sim::SimConfig config;  ///< sample time from /controller/rate/sample_time_s
+  std::vector<control::ControllerKind> controllers;  ///< those flown by `--controller all`
+  double metrics_event_s = 0.0;  ///< error metrics are taken after this time
+  double settling_band = 0.1;    ///< deg/s or deg
+};
+
 struct Design {
   std::string file;
   int schema_version = kSchemaVersion;
@@ -51,6 +61,8 @@ struct Design {
   double controller_sample_time_s = 1e-3;
   control::OuterLoopParams outer_loop;
   std::string controller_rationale;
+  sim::ThrottlePi throttle_pi;
+  std::vector<ScenarioSpec> scenarios;  ///< in the (sorted) order of the file's keys
   nlohmann::json document;  ///< the validated document, overrides applied
 };
 
@@ -65,6 +77,11 @@ Override parse_override(const std::string& text);
 /// Reads, overrides, validates and types a design file; every error is an InputError naming the
 /// file and the JSON pointer.
 Design read_design(const std::string& path, const std::vector<Override>& overrides = {});
+
+/// The /scenarios section and /controller/throttle (called by read_design after the controller).
+void read_scenarios(const nlohmann::json& doc, const std::string& file, Design& d);
+/// Throws InputError(file, "/scenarios", …) listing the known names when there is none such.
+const ScenarioSpec& find_scenario(const Design& d, const std::string& name);
 
 /// Validates a document against the design schema; throws InputError with the pointer of the
 /// first violation.

@@ -1,0 +1,83 @@
+#include "l1andi/app/scenario_run.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "l1andi/core/error.hpp"
+
+namespace l1andi::app {
+namespace {
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+// RCAM: CL_max of the cubic post-stall lift curve at α = 18.0° (airframes.md §1.5).
+constexpr double kAlphaStallRad = 18.0 * std::numbers::pi / 180.0;
+}  // namespace
+
+PreparedDesign prepare(const design::Design& d) {
+  PreparedDesign p;
+  std::shared_ptr<airframe::AirframeModel> model = design::make_airframe(d);
+  p.model = model;
+  p.mass = design::mass_properties(d, *model);
+  p.nominal = p.mass;
+  p.nominal.cg_offset_m.setZero();
+  p.actuators = design::actuator_set(d, model->engines());
+  const airframe::TrimRequest rq = design::trim_request(d, *model);
+  p.trim = airframe::trim(*model, rq, airframe::TrimLimits::from(p.actuators, kAlphaStallRad));
+  if (p.trim.status != airframe::TrimStatus::converged &&
+      p.trim.status != airframe::TrimStatus::converged_inaccurate) {
+    throw Error("trim", std::string("the design does not trim (") + to_string(p.trim.status) +
+                            "): " + p.trim.message + " " + p.trim.binding_limit);
+  }
+  return p;
+}
+
+sim::ClosedLoopSetup closed_loop_setup(const design::Design& d, const PreparedDesign& p,
+                                       control::ControllerKind kind) {
+  sim::ClosedLoopSetup s;
+  s.model = p.model.get();
+  s.mass = p.mass;
+  s.nominal = p.nominal;
+  s.trim = p.trim.point;
+  s.actuators = p.actuators;
+  control::RateControllerParams rate = d.rate_controller;
+  rate.kind = kind;
+  s.rate = sim::with_linear_baseline(rate, *p.model, p.nominal, p.trim.point);
+  s.outer = d.outer_loop;
+  return s;
+}
+
+double bound35_rad_s(const control::RateControllerParams& p) {
+  auto widths = [](const control::Box& b) { return (b.upper - b.lower).squaredNorm(); };
+  const double Theta = widths(p.lambda_box) + widths(p.theta_box) + widths(p.sigma_box);
+  // P of A_mᵀP + PA_m = −Q for diagonal A_m = −diag(ω): P_ij = Q_ij/(ω_i + ω_j).
+  Eigen::Matrix3d P;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) P(i, j) = p.Q(i, j) / (p.omega_rad_s(i) + p.omega_rad_s(j));
+  }
+  const double lambda_min_P = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(P).eigenvalues()(0);
+  return std::sqrt(Theta / (lambda_min_P * p.Gamma));  // (35)
+}
+
+ScenarioRun run_scenario(const design::Design& d, const PreparedDesign& p,
+                         const design::ScenarioSpec& s, control::ControllerKind kind,
+                         const std::function<void(double)>& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  ScenarioRun run;
+  run.kind = kind;
+  const sim::ClosedLoopSetup setup = closed_loop_setup(d, p, kind);
+  sim::SimConfig config = s.config;
+  config.reference_system = config.reference_system && (kind == control::ControllerKind::l1andi ||
+                                                          kind == control::ControllerKind::l1);
+  config.progress = progress;
+  run.result = sim::simulate(setup, config);
+  if (run.result.log.size() >= 2) {
+    run.metrics = sim::compute_metrics(run.result, s.metrics_event_s, s.settling_band);
+  }
+  if (kind != control::ControllerKind::ndi) run.bound35_deg_s = bound35_rad_s(setup.rate) * kRadToDeg;
+  run.modes = sim::closed_loop_modes(setup, config);
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return run;
+}
+
+}  // namespace l1andi::app

@@ -1,0 +1,123 @@
+#include "simulate_command.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "l1andi/app/scenario_run.hpp"
+#include "l1andi/core/error.hpp"
+#include "l1andi/design/json_input.hpp"
+#include "l1andi/report/json_results.hpp"
+#include "l1andi/report/simulation_results.hpp"
+
+namespace l1andi::cli {
+namespace {
+
+// A progress line on stderr, only on a terminal and only for runs longer than a second.
+class Progress {
+ public:
+  Progress(std::string label, double duration_s)
+      : label_(std::move(label)),
+        duration_(duration_s),
+        tty_(isatty(fileno(stderr)) != 0),
+        start_(std::chrono::steady_clock::now()) {}
+  void operator()(double t) {
+    if (!tty_) return;
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (wall < 1.0) return;
+    shown_ = true;
+    std::fprintf(stderr, "\r%s: t = %5.1f / %.1f s (%3.0f %%), %.1f s elapsed", label_.c_str(), t,
+                 duration_, 100.0 * t / duration_, wall);
+    std::fflush(stderr);
+  }
+  ~Progress() {
+    if (shown_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  std::string label_;
+  double duration_;
+  bool tty_, shown_ = false;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace
+
+CLI::App* add_simulate_command(CLI::App& app, SimulateOptions& o) {
+  CLI::App* cmd = app.add_subcommand(
+      "simulate",
+      "Fly one of the design's scenarios (/scenarios) in closed loop for one controller or all of "
+      "the scenario's: prints {\"scenario\", \"runs\": [{\"controller\", \"status\", "
+      "\"metrics\", \"closed_loop_min_damping\", …}]}; with -o writes "
+      "DIR/<scenario>_<controller>.csv (time, states, commands, surfaces, estimates; units in "
+      "the column names).");
+  cmd->add_option("DESIGN", o.design, "design file (designs/*.json)")->required();
+  cmd->add_option("--scenario", o.scenario, "scenario name (a key of /scenarios)");
+  cmd->add_option("--controller", o.controller,
+                  "l1andi, ndi, andi, l1, mrac, or all (the scenario's list; default)")
+      ->check(CLI::IsMember({"l1andi", "ndi", "andi", "l1", "mrac", "all"}));
+  cmd->add_option("-o,--output", o.output_dir, "folder for the CSV logs (created if missing)");
+  cmd->add_option(
+      "--set", o.sets,
+      "override any design value: /json/pointer=VALUE (VALUE as JSON, else a string); repeatable");
+  cmd->add_flag("--list", o.list, "list the design's scenarios and exit");
+  return cmd;
+}
+
+int run_simulate(const SimulateOptions& o) {
+  std::vector<design::Override> overrides;
+  for (const std::string& s : o.sets) overrides.push_back(design::parse_override(s));
+  const design::Design d = design::read_design(o.design, overrides);
+  if (o.list) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const design::ScenarioSpec& s : d.scenarios) {
+      j.push_back({{"name", s.name}, {"description", s.description},
+                   {"paper_figures", s.paper_figures}});
+    }
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  if (o.scenario.empty()) {
+    throw design::InputError(o.design, "/scenarios", "choose a scenario with --scenario NAME");
+  }
+  const design::ScenarioSpec& spec = design::find_scenario(d, o.scenario);
+  std::vector<control::ControllerKind> kinds =
+      o.controller == "all" ? spec.controllers
+                            : std::vector<control::ControllerKind>{
+                                  control::controller_kind(o.controller)};
+  if (!o.output_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(o.output_dir, ec);
+    if (ec) {
+      throw Error("output", "cannot create the folder '" + o.output_dir + "': " + ec.message());
+    }
+  }
+  const app::PreparedDesign prepared = app::prepare(d);
+  nlohmann::json runs = nlohmann::json::array();
+  for (control::ControllerKind k : kinds) {
+    Progress progress(spec.name + " / " + control::to_string(k), spec.config.duration_s);
+    const app::ScenarioRun run =
+        app::run_scenario(d, prepared, spec, k, [&](double t) { progress(t); });
+    nlohmann::json j = report::scenario_run_json(run);
+    if (!o.output_dir.empty()) {
+      const std::string path = (std::filesystem::path(o.output_dir) /
+                                (spec.name + "_" + control::to_string(k) + ".csv"))
+                                   .string();
+      report::write_file_atomically(path, report::run_csv(run.result));
+      j["csv"] = path;
+    }
+    runs.push_back(j);
+  }
+  const nlohmann::json out = {{"design", o.design},
+                              {"scenario", spec.name},
+                              {"settings", report::scenario_json(spec, prepared.actuators)},
+                              {"runs", runs}};
+  std::cout << out.dump(2) << "\n";
+  return 0;
+}
+
+}  // namespace l1andi::cli
