@@ -67,3 +67,8 @@ l1andi_add_test(tune_tests
   tune/l1_tuning_test.cpp
   tune/shipped_design_test.cpp)
 target_link_libraries(tune_tests PRIVATE l1andi_tune l1andi_design l1andi_report)
+
+# The paper's claims on the shipped design (every scenario x controller, about 3 s).
+l1andi_add_test(app_tests
+  app/scenario_claims_test.cpp)
+target_link_libraries(app_tests PRIVATE l1andi_app)
