@@ -58,7 +58,8 @@ target_link_libraries(design_tests PRIVATE l1andi_design)
 # Runs the built program as a user would; needs the l1andi target built first.
 l1andi_add_test(cli_tests
   cli/cli_test.cpp
-  cli/trim_cli_test.cpp)
+  cli/trim_cli_test.cpp
+  cli/simulate_cli_test.cpp)
 add_dependencies(cli_tests l1andi)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)
 
@@ -72,3 +73,8 @@ target_link_libraries(tune_tests PRIVATE l1andi_tune l1andi_design l1andi_report
 l1andi_add_test(app_tests
   app/scenario_claims_test.cpp)
 target_link_libraries(app_tests PRIVATE l1andi_app)
+
+l1andi_add_test(tune_cli_tests
+  tune/tune_cli_test.cpp)
+add_dependencies(tune_cli_tests l1andi)
+target_link_libraries(tune_cli_tests PRIVATE nlohmann_json::nlohmann_json)

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "l1andi/core/error.hpp"
+#include "l1andi/design/json_input.hpp"
 
 namespace l1andi::app {
 namespace {
@@ -26,8 +27,10 @@ PreparedDesign prepare(const design::Design& d) {
   p.trim = airframe::trim(*model, rq, airframe::TrimLimits::from(p.actuators, kAlphaStallRad));
   if (p.trim.status != airframe::TrimStatus::converged &&
       p.trim.status != airframe::TrimStatus::converged_inaccurate) {
-    throw Error("trim", std::string("the design does not trim (") + to_string(p.trim.status) +
-                            "): " + p.trim.message + " " + p.trim.binding_limit);
+    throw design::InputError(d.file, "/flight_condition",
+                             std::string("the design does not trim (") +
+                                 to_string(p.trim.status) + "): " + p.trim.message + " " +
+                                 p.trim.binding_limit);
   }
   return p;
 }

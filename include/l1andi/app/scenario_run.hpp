@@ -23,7 +23,8 @@ struct PreparedDesign {
   airframe::TrimResult trim;
 };
 
-/// Throws l1andi::Error("trim", …) when the trim does not converge (status and message).
+/// Throws design::InputError(file, "/flight_condition", …) when the trim does not converge (the
+/// status, message and binding limit): a design that cannot be flown is bad input.
 PreparedDesign prepare(const design::Design& d);
 
 /// The closed loop of one controller kind: the design's gains, for L1/MRAC the linear model of
