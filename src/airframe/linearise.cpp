@@ -1,5 +1,7 @@
 #include "l1andi/airframe/linearise.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
@@ -29,21 +31,32 @@ RateDynamics nominal_rate_dynamics(const AirframeModel& model, const MassPropert
   MassProperties m = nominal;
   m.cg_offset_m.setZero();
   RateDynamics rd;
-  const Vec3 base = plant_derivative(model, m, x, u).segment<3>(state_index::p);
   if (model.moments_affine_in_surfaces()) {
-    // Exact for an affine model: one unit-deflection difference per surface (a model property,
-    // not an approximation; the sampled controller calls this every sample).
+    // With Δr = 0 the rotational equation (58) decouples: ω̇ = J⁻¹(M_O − ω×(Jω)), J = J_cg. For a
+    // model whose moment is affine in the surfaces, G1 = J⁻¹ ∂M/∂δ follows exactly from one
+    // unit-deflection difference per surface (a model property, not an approximation), and
+    // f1 = ω̇ − G1 δ. Aerodynamics only: one atmosphere, one factorisation of J (the sampled
+    // controller calls this every sample).
+    const AirData air = isa_troposphere(x(state_index::altitude));
+    const Eigen::VectorXd no_engine_state(0);
+    const Vec3 M = model.forces_moments(x, u, air, no_engine_state).moment_O_Nm;
+    Mat3 dM;
     for (int k = 0; k < 3; ++k) {
-      rd.G1.col(k) =
-          plant_derivative(model, m, x, with_input(u, k, 1.0)).segment<3>(state_index::p) - base;
+      dM.col(k) = model.forces_moments(x, with_input(u, k, 1.0), air, no_engine_state).moment_O_Nm -
+                  M;
     }
-  } else {
-    for (int k = 0; k < 3; ++k) {
-      const double h = step_for(u.surfaces_rad(k));
-      const StateVector xp = plant_derivative(model, m, x, with_input(u, k, h));
-      const StateVector xm = plant_derivative(model, m, x, with_input(u, k, -h));
-      rd.G1.col(k) = (xp.segment<3>(state_index::p) - xm.segment<3>(state_index::p)) / (2 * h);
-    }
+    const Vec3 w = x.segment<3>(state_index::p);
+    const Eigen::LLT<Mat3> J(m.J_cg);
+    rd.G1 = J.solve(dM);
+    rd.f1 = J.solve(Vec3(M - w.cross(Vec3(m.J_cg * w)))) - rd.G1 * u.surfaces_rad;
+    return rd;
+  }
+  const Vec3 base = plant_derivative(model, m, x, u).segment<3>(state_index::p);
+  for (int k = 0; k < 3; ++k) {
+    const double h = step_for(u.surfaces_rad(k));
+    const StateVector xp = plant_derivative(model, m, x, with_input(u, k, h));
+    const StateVector xm = plant_derivative(model, m, x, with_input(u, k, -h));
+    rd.G1.col(k) = (xp.segment<3>(state_index::p) - xm.segment<3>(state_index::p)) / (2 * h);
   }
   rd.f1 = base - rd.G1 * u.surfaces_rad;
   return rd;

@@ -1,6 +1,7 @@
 #include "l1andi/control/rate_controller.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -21,13 +22,15 @@ Eigen::Matrix3d lyapunov_diagonal(const Eigen::Vector3d& omega, const Eigen::Mat
   return P;
 }
 
-// Solves M u = r; a near-singular M (reciprocal condition below 1e-8) is solved by a truncated
-// SVD instead, which limits the command rather than producing huge or NaN surfaces.
+// Solves M u = r. The well-conditioned case goes through an LU with partial pivoting; a
+// near-singular M (LU's reciprocal 1-norm condition estimate below 1e-8, within a factor 3 of
+// σmin/σmax for 3×3) is solved by a truncated SVD instead, which limits the command rather than
+// producing huge or NaN surfaces.
 Eigen::Vector3d guarded_solve(const Eigen::Matrix3d& M, const Eigen::Vector3d& r, bool& guarded) {
+  const Eigen::PartialPivLU<Eigen::Matrix3d> lu(M);
+  guarded = !(lu.rcond() > 1e-8);
+  if (!guarded) return lu.solve(r);
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::Vector3d s = svd.singularValues();
-  guarded = !(s(2) > 1e-8 * s(0));
-  if (!guarded) return svd.solve(r);
   svd.setThreshold(1e-8);
   return svd.solve(r);
 }
