@@ -59,6 +59,23 @@ CommandSegment step(int channel, double start_s, double amplitude) {
   return seg;
 }
 
+// Largest |x_i − x_ref,i|/a_i over the log, x_ref the reference model's response to steps a at
+// 0.5 s from rest: x_i(t) = a_i (1 − e^{−ω_i (t − 0.5)}), zero before.
+double worst_reference_model_error(const SimResult& r, const Eigen::Vector3d& a,
+                                   const Eigen::Vector3d& w) {
+  double worst = 0.0;
+  for (const LogSample& ls : r.log) {
+    const double tau = std::max(0.0, ls.t_s - 0.5);
+    const Eigen::Vector3d ref =
+        a.cwiseProduct((Eigen::Vector3d::Ones() - (-tau * w).array().exp().matrix()));
+    worst = std::max(worst, (ls.x.segment<3>(airframe::state_index::p) - ref)
+                                .cwiseQuotient(a)
+                                .cwiseAbs()
+                                .maxCoeff());
+  }
+  return worst;
+}
+
 // Exact inversion: no CG shift, ideal actuators, continuous control, the nominal model equal to
 // the plant (Δr = 0, RCAM moments affine in the surfaces): NDI makes the rate loop exactly the
 // reference model ẋ = A_m(x − x_cmd). The remaining difference is RK4's truncation at
@@ -74,19 +91,7 @@ TEST(ClosedLoop, ContinuousNdiRateResponseIsTheReferenceModel) {
   const ClosedLoopSetup s = setup(control::ControllerKind::ndi);
   const SimResult r = simulate(s, cfg);
   ASSERT_EQ(r.status, RunStatus::ok) << r.reason;
-  const Eigen::Vector3d w = s.rate.omega_rad_s;
-  double worst = 0.0;
-  for (const LogSample& ls : r.log) {
-    // Reference model from x(0.5) = 0: x_i(t) = a_i (1 − e^{−ω_i (t − 0.5)}), zero before.
-    const double tau = std::max(0.0, ls.t_s - 0.5);
-    const Eigen::Vector3d ref =
-        a.cwiseProduct((Eigen::Vector3d::Ones() - (-tau * w).array().exp().matrix()));
-    worst = std::max(worst, (ls.x.segment<3>(airframe::state_index::p) - ref)
-                                .cwiseQuotient(a)
-                                .cwiseAbs()
-                                .maxCoeff());
-  }
-  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(worst_reference_model_error(r, a, s.rate.omega_rad_s), 1e-6);
 }
 
 // The sampled controller at 1e-4 s (zero-order hold) follows the same reference model to
@@ -102,17 +107,7 @@ TEST(ClosedLoop, SampledNdiRateResponseIsTheReferenceModelToTheHoldError) {
   const ClosedLoopSetup s = setup(control::ControllerKind::ndi);
   const SimResult r = simulate(s, cfg);
   ASSERT_EQ(r.status, RunStatus::ok) << r.reason;
-  double worst = 0.0;
-  for (const LogSample& ls : r.log) {
-    const double tau = std::max(0.0, ls.t_s - 0.5);
-    const Eigen::Vector3d ref = a.cwiseProduct(
-        (Eigen::Vector3d::Ones() - (-tau * s.rate.omega_rad_s).array().exp().matrix()));
-    worst = std::max(worst, (ls.x.segment<3>(airframe::state_index::p) - ref)
-                                .cwiseQuotient(a)
-                                .cwiseAbs()
-                                .maxCoeff());
-  }
-  EXPECT_LT(worst, 1e-3);
+  EXPECT_LT(worst_reference_model_error(r, a, s.rate.omega_rad_s), 1e-3);
 }
 
 // The continuous and the sampled (1 kHz, Euler) L1-ANDI agree through the CG shift of scenario
