@@ -242,7 +242,15 @@ TuneResult tune(const TuningSpec& spec, const std::vector<EnvelopePoint>& points
   TuneResult res;
   res.backend = spec.backend;
 
-  const std::vector<Variable> all = variables(spec);
+  // filter_bandwidth, λmin K_D ≤ fraction·ω_act, is a bound on K_D alone: it is searched as the
+  // upper end of the K_D range, so that an infeasible search cannot trade it against (16) (the
+  // condition then shows as the constraint that cannot be met). It stays in the constraint list
+  // for the report; with K_D.min above it the result is `infeasible` naming it.
+  TuningSpec search = spec;
+  const double cap =
+      spec.filter_bandwidth_fraction * spec.actuator_bandwidth_rad_s / spec.lambda_min;
+  search.K_D.max = std::max(spec.K_D.min, std::min(spec.K_D.max, cap));
+  const std::vector<Variable> all = variables(search);
   std::vector<Variable> free;
   Gains base = start;
   for (const Variable& v : all) {
@@ -337,7 +345,8 @@ TuneResult tune(const TuningSpec& spec, const std::vector<EnvelopePoint>& points
   }
   for (const Variable& v : free) {
     const double y = std::log(*v.field(tuned, v.index));
-    if (y > std::log(v.range.max) - kActiveBound) res.active_constraints.push_back(v.name + " max");
+    const double max = v.name == "K_D" ? spec.K_D.max : v.range.max;  // not the folded cap
+    if (y > std::log(max) - kActiveBound) res.active_constraints.push_back(v.name + " max");
     if (y < std::log(v.range.min) + kActiveBound) res.active_constraints.push_back(v.name + " min");
   }
 

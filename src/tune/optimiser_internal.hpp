@@ -21,7 +21,9 @@ class Tracker {
     if (!p.evaluate) throw Error("problem", "no evaluate function");
   }
 
-  const ProblemValues& at(const Eigen::VectorXd& y) {
+  // Points are clamped into the box first: Ipopt may step a relative 1e-8 beyond a bound.
+  const ProblemValues& at(const Eigen::VectorXd& y_in) {
+    const Eigen::VectorXd y = y_in.cwiseMax(p_.lower).cwiseMin(p_.upper);
     if (has_last_ && y == last_y_) return last_;
     last_ = p_.evaluate(y);
     last_y_ = y;

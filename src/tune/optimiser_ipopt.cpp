@@ -176,6 +176,7 @@ OptimiserResult minimise_ipopt(const OptimisationProblem& problem, const Optimis
   app->Options()->SetIntegerValue("max_iter", std::max(1, o.max_evaluations / (2 * n + 1)));
   // Start in the interior near the design's gains, not pushed far from the bounds.
   app->Options()->SetNumericValue("bound_push", 1e-6);
+  app->Options()->SetNumericValue("bound_relax_factor", 0.0);  // bounds are bounds
   app->Options()->SetNumericValue("bound_frac", 1e-6);
   try {
     // Initialize("") so that a stray ./ipopt.opt in the working directory is not read.

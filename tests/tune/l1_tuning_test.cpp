@@ -1,5 +1,7 @@
 // The tuner on a rate loop of three identical decoupled channels, whose optimum is known in
 // closed form, and its constraint bookkeeping.
+#include "l1andi/tune/l1_tuning.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,7 +10,6 @@
 #include "l1andi/analysis/l1_design.hpp"
 #include "l1andi/control/rate_controller.hpp"
 #include "l1andi/core/error.hpp"
-#include "l1andi/tune/l1_tuning.hpp"
 
 namespace l1andi::tune {
 namespace {
@@ -67,10 +68,9 @@ ClosedForm closed_form(const TuningSpec& s) {
   c.K_D = a / s.lambda_min;
   c.Gamma = s.adaptation_step_fraction * 2.0 * w * w / (s.sample_time_s * g * g * q);
   const UncertaintyBounds& u = s.uncertainty;
-  const double Theta =
-      3.0 * (std::pow(1.0 - s.lambda_min, 2) + 4.0 * u.theta_b * u.theta_b +
-             4.0 * u.sigma_b * u.sigma_b) +
-      12.0 / (2.0 * w) * (u.theta_b * u.d_theta + u.sigma_b * u.d_sigma);
+  const double Theta = 3.0 * (std::pow(1.0 - s.lambda_min, 2) + 4.0 * u.theta_b * u.theta_b +
+                              4.0 * u.sigma_b * u.sigma_b) +
+                       12.0 / (2.0 * w) * (u.theta_b * u.d_theta + u.sigma_b * u.d_sigma);
   c.condition = u.theta_b * h1_closed_form(g, w, a);
   c.objective = std::sqrt(Theta / (q / (2.0 * w) * c.Gamma)) / (1.0 - c.condition);
   return c;

@@ -1,11 +1,12 @@
 // Back ends on a problem whose optimum is known in closed form, through the same interface the
 // tuner uses.
+#include "l1andi/tune/optimiser.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "l1andi/core/error.hpp"
-#include "l1andi/tune/optimiser.hpp"
 
 namespace l1andi::tune {
 namespace {

@@ -2,6 +2,7 @@
 // estimate, and the round trip of the tuned design through the loader.
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <cmath>
 #include <random>
 
@@ -42,9 +43,9 @@ TEST(ShippedDesign, BothBackEndsAgreeAndImproveOnThePaperGains) {
   ASSERT_EQ(i.status, TuneStatus::converged) << i.message;
   EXPECT_NEAR(n.after.objective / i.after.objective, 1.0, 1e-4);
   EXPECT_NEAR(n.after.gains.K_D / i.after.gains.K_D, 1.0, 5e-3);
-  EXPECT_NEAR(n.after.gains.Gamma * n.after.lambda_min_P /
-                  (i.after.gains.Gamma * i.after.lambda_min_P),
-              1.0, 1e-4);
+  EXPECT_NEAR(
+      n.after.gains.Gamma * n.after.lambda_min_P / (i.after.gains.Gamma * i.after.lambda_min_P),
+      1.0, 1e-4);
   for (const TuneResult* r : {&n, &i}) {
     EXPECT_LT(r->after.objective, r->before.objective);
     EXPECT_LE(r->after.max_normalised_violation(), 0.0);
@@ -116,9 +117,9 @@ TEST_F(RoundTrip, TunedDesignReloadsWithTheTunersFigures) {
   p.input_design = kDesign;
   p.input_design_fnv1a64 = design::file_fnv1a64(kDesign);
   EXPECT_EQ(p.input_design_fnv1a64.size(), 16u);
-  const std::string path = write(
-      "tuned.json",
-      design::tuned_design_document(shipped().d, r.after.gains, false, p).dump(2) + "\n");
+  const std::string path =
+      write("tuned.json",
+            design::tuned_design_document(shipped().d, r.after.gains, false, p).dump(2) + "\n");
   const design::Design d = design::read_design(path);
   EXPECT_EQ(d.rate_controller.K_D, r.after.gains.K_D);
   EXPECT_EQ(d.rate_controller.Gamma, r.after.gains.Gamma);

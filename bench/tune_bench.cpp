@@ -1,0 +1,50 @@
+// Full tune of the shipped design designs/rcam_cruise.json with objective (i), γ1/√Γ of (42) at
+// the worst envelope point, for both back ends (issue 5 goal: ≤ 30 s on one core). The setup
+// (9 envelope trims and the uncertainty estimate) is timed separately.
+//
+//   build/bench/l1andi_tune_bench
+#include <benchmark/benchmark.h>
+
+#include "l1andi/design/design_file.hpp"
+#include "l1andi/design/tuning.hpp"
+#include "l1andi/tune/l1_tuning.hpp"
+
+namespace {
+
+const std::string kDesign = std::string(L1ANDI_SOURCE_DIR) + "/designs/rcam_cruise.json";
+
+void BM_TuneSetup(benchmark::State& state) {
+  const l1andi::design::Design d = l1andi::design::read_design(kDesign);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(l1andi::design::tuning_setup(d));
+  }
+}
+
+void BM_Tune(benchmark::State& state, l1andi::tune::Backend backend) {
+  const l1andi::design::Design d = l1andi::design::read_design(kDesign);
+  const l1andi::design::TuningSetup s = l1andi::design::tuning_setup(d);
+  l1andi::tune::TuningSpec spec = s.spec;
+  spec.backend = backend;
+  l1andi::tune::TuneResult r;
+  for (auto _ : state) {
+    r = l1andi::tune::tune(spec, s.points, s.start);
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["evaluations"] = r.evaluations;
+  state.counters["seconds_per_tune"] = r.seconds;
+  state.counters["objective_before"] = r.before.objective;
+  state.counters["objective_after"] = r.after.objective;
+  state.counters["converged"] = r.status == l1andi::tune::TuneStatus::converged ? 1 : 0;
+}
+
+BENCHMARK(BM_TuneSetup)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Tune, nlopt, l1andi::tune::Backend::nlopt)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_Tune, ipopt, l1andi::tune::Backend::ipopt)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(3);
+
+}  // namespace
+
+BENCHMARK_MAIN();
