@@ -315,6 +315,23 @@ TuneResult tune(const TuningSpec& spec, const std::vector<EnvelopePoint>& points
     res.message = "every variable is fixed: nothing to search";
   }
 
+  // (Γ, Q) → (Γ/s, sQ) leaves the bound, every constraint and the adaptive law (Γ G P e) exactly
+  // as they are (l1_tuning.hpp), so the search result is one point of a ridge. Report the point
+  // of that ridge with Γ closest to the design's own Γ, within the ranges: a canonical answer,
+  // the same for both back ends, and the smallest change of Γ.
+  if (!spec.Gamma.fixed()) {
+    double lo = tuned.Gamma / spec.Gamma.max, hi = tuned.Gamma / spec.Gamma.min;
+    for (int i = 0; i < 3; ++i) {
+      lo = std::max(lo, spec.q[i].min / tuned.q(i));
+      hi = std::min(hi, spec.q[i].max / tuned.q(i));
+    }
+    if (lo <= hi) {
+      const double scale = std::clamp(tuned.Gamma / base.Gamma, lo, hi);
+      tuned.Gamma /= scale;
+      tuned.q *= scale;
+    }
+  }
+
   // Re-certify both points at the final tolerance, without the cache.
   res.before = figures(spec, points, start, spec.final_tolerance, nullptr);
   res.after = figures(spec, points, tuned, spec.final_tolerance, nullptr);

@@ -36,7 +36,7 @@ TuneResult run(Backend b) {
 // Tolerances: the bound is flat in K_D near its optimum (the condition is far from binding, so
 // d ln(γ1/√Γ)/d ln K_D ≈ θ_b ‖H1‖ ≈ 0.4 %): Ipopt's interior point stops within 0.5 % of the
 // filter-bandwidth limit, which moves the objective by a few 1e-6. Γ and the scale of Q are one
-// knob (l1_tuning.hpp): compare Γ λmin(P), not Γ.
+// knob (l1_tuning.hpp): compare Γ λmin(P) (the tuner then moves both to the design's Γ).
 TEST(ShippedDesign, BothBackEndsAgreeAndImproveOnThePaperGains) {
   const TuneResult n = run(Backend::nlopt), i = run(Backend::ipopt);
   ASSERT_EQ(n.status, TuneStatus::converged) << n.message;
@@ -47,6 +47,8 @@ TEST(ShippedDesign, BothBackEndsAgreeAndImproveOnThePaperGains) {
       n.after.gains.Gamma * n.after.lambda_min_P / (i.after.gains.Gamma * i.after.lambda_min_P),
       1.0, 1e-4);
   for (const TuneResult* r : {&n, &i}) {
+    // Moved along the (Γ, Q) ridge to the design's Γ = 400 (inside the default range).
+    EXPECT_NEAR(r->after.gains.Gamma / shipped().setup.start.Gamma, 1.0, 1e-12);
     EXPECT_LT(r->after.objective, r->before.objective);
     EXPECT_LE(r->after.max_normalised_violation(), 0.0);
     EXPECT_LE(r->after.condition_value_upper, 1.0 - shipped().setup.spec.condition_margin);

@@ -23,7 +23,10 @@
 // adaptation step of the stiffest channel are active. Γ and the scale of Q enter the bound,
 // the constraints and the adaptive law itself (Γ G P e) only through the product Γ·P, and
 // λmax(P)/λmin(Q) is scale-free: (Γ, Q) → (Γ/s, sQ) changes nothing, so Γ and Q are not
-// identifiable separately; compare Γ·λmin(P) between runs, or fix one of them (min = max).
+// identifiable separately. After the search the result is moved along that ridge to the Γ
+// closest to the design's own (within the ranges), so both back ends report the same Γ; compare
+// Γ·λmin(P) between runs. (The bound is also flat in the P_r/P_p ratios over an interval where
+// λmax(P)/λmin(Q) stays at its minimum 1/(2 min ω_i), so Q is not unique either.)
 
 #include <Eigen/Core>
 #include <array>
