@@ -41,8 +41,8 @@ void ActuatorSet::validate() const {
   }
 }
 
-Eigen::VectorXd ActuatorSet::saturate(const Eigen::VectorXd& command) const {
-  Eigen::VectorXd out(command.size());
+ChannelVector ActuatorSet::saturate(const ChannelVector& command) const {
+  ChannelVector out(command.size());
   for (Eigen::Index k = 0; k < command.size(); ++k) {
     const ActuatorChannel& c = channels[static_cast<std::size_t>(k)];
     out(k) = std::clamp(command(k), c.min, c.max);
@@ -50,9 +50,9 @@ Eigen::VectorXd ActuatorSet::saturate(const Eigen::VectorXd& command) const {
   return out;
 }
 
-Eigen::VectorXd ActuatorSet::derivative(const Eigen::VectorXd& position,
-                                        const Eigen::VectorXd& command) const {
-  Eigen::VectorXd rate(position.size());
+ChannelVector ActuatorSet::derivative(const ChannelVector& position,
+                                        const ChannelVector& command) const {
+  ChannelVector rate(position.size());
   for (Eigen::Index k = 0; k < position.size(); ++k) {
     const ActuatorChannel& c = channels[static_cast<std::size_t>(k)];
     const double target = std::clamp(command(k), c.min, c.max);

@@ -19,6 +19,9 @@ struct ActuatorChannel {
   bool confirmed = true;       ///< false where the data sheet marks the value unverified [U]
 };
 
+/// One value per actuator channel (3 surfaces + at most 13 throttles), kept off the heap.
+using ChannelVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 16, 1>;
+
 struct ActuatorSet {
   std::string name;                       ///< "paper" or "rcam"
   std::vector<ActuatorChannel> channels;  ///< surfaces (aileron, elevator, rudder), then throttles
@@ -26,9 +29,9 @@ struct ActuatorSet {
   /// Throws l1andi::Error naming the channel for non-positive bandwidths/rate limits or min ≥ max.
   void validate() const;
   /// δ̇ for all channels (sizes: channels.size()).
-  Eigen::VectorXd derivative(const Eigen::VectorXd& position, const Eigen::VectorXd& command) const;
+  ChannelVector derivative(const ChannelVector& position, const ChannelVector& command) const;
   /// The command saturated to the position limits.
-  Eigen::VectorXd saturate(const Eigen::VectorXd& command) const;
+  ChannelVector saturate(const ChannelVector& command) const;
 };
 
 /// The paper's set (NOTES §7): 60 rad/s; aileron ±21.5°, 80°/s; elevator ±25°, 60°/s; rudder

@@ -18,12 +18,17 @@
 
 namespace l1andi::airframe {
 
+/// At most this many engines: throttle vectors are fixed-capacity (no heap allocation in the
+/// simulation's inner loop).
+inline constexpr int kMaxEngines = 8;
+using ThrottleVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxEngines, 1>;
+
 /// Controls of an airframe. Surfaces in rad: [aileron, elevator (RCAM: all-moving tailplane),
 /// rudder]; sign conventions are the model's (documented by each model). Throttles: one per
 /// engine, in the model's own unit (throttle_unit()).
 struct Controls {
   Vec3 surfaces_rad = Vec3::Zero();
-  Eigen::VectorXd throttles;
+  ThrottleVector throttles;
 };
 
 /// Air-relative quantities of O (no wind): V_a = |v|, α = atan2(w, u), β = asin(v / V_a).
