@@ -71,6 +71,25 @@ Mat3 rotation_321(double sf, double cf, double st, double ct, double ss, double 
   return R;
 }
 
+// The Cholesky factor of J_cg, memoised per thread: a simulation evaluates the derivative with the
+// same J_cg millions of times (the comparison of 9 numbers is cheaper than the factorisation;
+// thread_local keeps it safe for parallel campaigns; any other J_cg is factorised afresh).
+const Eigen::LLT<Mat3>& factor_inertia(const Mat3& J_cg) {
+  thread_local Mat3 last = Mat3::Zero();
+  thread_local bool valid = false;
+  thread_local Eigen::LLT<Mat3> llt;
+  if (!valid || !(J_cg.array() == last.array()).all()) {
+    valid = false;
+    llt.compute(J_cg);
+    if (llt.info() != Eigen::Success) {
+      throw Error("J_cg", "inertia tensor J_cg is not positive definite");
+    }
+    last = J_cg;
+    valid = true;
+  }
+  return llt;
+}
+
 }  // namespace
 
 const char* state_name(int index) {
@@ -125,10 +144,7 @@ StateVector rigid_body_derivative(const StateVector& x, const MassProperties& ma
   const Vec3 b_M = fm.moment_O_Nm + dr.cross(mg_b) - w.cross(J_O * w) - m * dr.cross(w_x_v);
 
   // Exact block elimination: Schur complement of m I is J_cg (see the top of this file).
-  const Eigen::LLT<Mat3> J_cg_llt(mass.J_cg);
-  if (J_cg_llt.info() != Eigen::Success) {
-    throw Error("J_cg", "inertia tensor J_cg is not positive definite");
-  }
+  const Eigen::LLT<Mat3>& J_cg_llt = factor_inertia(mass.J_cg);
   const Vec3 w_dot = J_cg_llt.solve(b_M - dr.cross(b_F));  // (ii)
   const Vec3 v_dot = b_F / m + dr.cross(w_dot);            // (i)
 

@@ -22,14 +22,15 @@ Eigen::Matrix3d lyapunov_diagonal(const Eigen::Vector3d& omega, const Eigen::Mat
   return P;
 }
 
-// Solves M u = r. The well-conditioned case goes through an LU with partial pivoting; a
-// near-singular M (LU's reciprocal 1-norm condition estimate below 1e-8, within a factor 3 of
-// σmin/σmax for 3×3) is solved by a truncated SVD instead, which limits the command rather than
-// producing huge or NaN surfaces.
+// Solves M u = r, guarded when |det M| ≤ 1e-8 ‖M‖_F³. Since det M = σ₁σ₂σ₃ and ‖M‖_F ≥ σ₁, every
+// M with σmin/σmax ≤ 1e-8 is guarded (as with an SVD test), and so is one near-singular in two
+// directions (σ₂σ₃/σ₁² ≲ 5e-8). Otherwise the closed-form inverse solves it (the conditioning is
+// then bounded, so no pivoting is needed); a guarded M is solved by a truncated SVD, which limits
+// the command rather than producing huge or NaN surfaces.
 Eigen::Vector3d guarded_solve(const Eigen::Matrix3d& M, const Eigen::Vector3d& r, bool& guarded) {
-  const Eigen::PartialPivLU<Eigen::Matrix3d> lu(M);
-  guarded = !(lu.rcond() > 1e-8);
-  if (!guarded) return lu.solve(r);
+  const double f = M.norm();
+  guarded = !(std::abs(M.determinant()) > 1e-8 * f * f * f);
+  if (!guarded) return M.inverse() * r;
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
   svd.setThreshold(1e-8);
   return svd.solve(r);
