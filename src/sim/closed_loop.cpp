@@ -81,6 +81,18 @@ Simulator::Simulator(const ClosedLoopSetup& setup, const SimConfig& c)
   main_.x2_cmd = x2_trim_;
   controller_state_ = controller_.initial_state(trim.x.segment<3>(si::p));
   if (c.reference_system) reference_ = Reference{main_, Vec3::Zero()};
+  if (!(c.input_delay_s >= 0.0) || !(c.rate_noise_sd_rad_s >= 0.0) ||
+      !(c.angle_noise_sd_rad >= 0.0)) {
+    throw Error("sim", "the input delay and the noise levels must be >= 0");
+  }
+  delay_samples_ = std::lround(c.input_delay_s / c.controller_dt_s);
+  noisy_ = c.rate_noise_sd_rad_s > 0.0 || c.angle_noise_sd_rad > 0.0;
+  if (noisy_ && !c.standard_normal) {
+    throw Error("sim", "sensor noise needs a standard_normal source");
+  }
+  if ((noisy_ || delay_samples_ > 0) && c.mode == ControllerMode::continuous) {
+    throw Error("sim", "input delay and sensor noise are sampled-mode features");
+  }
 }
 
 airframe::Controls Simulator::controls(const Vec& z, const Vec& cmd) const {
@@ -152,16 +164,24 @@ Vec3 Simulator::disturbance(double t, const Vec& z, const Vec& cmd,
   return G.partialPivLu().solve(omega_dot - f) - u.surfaces_rad;
 }
 
-void Simulator::outer_sample(double t, Flight& f) const {
+double Simulator::noise(long k, int c, double sd) const {
+  return noisy_ && sd > 0.0 ? sd * config_.standard_normal(k, c) : 0.0;
+}
+
+void Simulator::outer_sample(double t, Flight& f, bool measured) const {
   const double T = config_.controller_dt_s;
+  const long k = std::lround(t / T);
   if (config_.loop == LoopKind::attitude) {
     const airframe::StateVector x = f.z.head<12>();
     control::OuterLoopInput in;
     in.x2 = attitude_of(x);
+    if (measured) {
+      for (int j = 0; j < 3; ++j) in.x2(j) += noise(k, 3 + j, config_.angle_noise_sd_rad);
+    }
     f.x2_cmd = x2_trim_ + command_at(config_.commands, t);
     in.x2_cmd = f.x2_cmd;
     in.x2_cmd_dot = command_rate_at(config_.commands, t);
-    in.theta_rad = x(si::theta);
+    in.theta_rad = x(si::theta) + (measured ? noise(k, 6, config_.angle_noise_sd_rad) : 0.0);
     // f2 = (1/(m V_a)) S2 F', F' = F_aero + F_thrust + m g_b of the nominal model (64).
     const airframe::Controls u = controls(f.z, f.cmd);
     const airframe::AirData air = airframe::isa_troposphere(x(si::altitude));
@@ -189,17 +209,34 @@ void Simulator::outer_sample(double t, Flight& f) const {
 
 void Simulator::sample(double t) {
   const double T = config_.controller_dt_s;
-  outer_sample(t, main_);
-  const control::RateInput in = rate_input(main_.z, main_.cmd, main_.omega_cmd);
-  if (continuous()) {
-    main_.cmd.head<3>() = controller_.output(in, controller_state_, &continuous_signals_);
-  } else {
-    main_.cmd.head<3>() = controller_.update(in, T);
+  outer_sample(t, main_, true);
+  const control::RateInput truth = rate_input(main_.z, main_.cmd, main_.omega_cmd);
+  control::RateInput in = truth;
+  if (noisy_) {
+    const long k = std::lround(t / T);
+    for (int j = 0; j < 3; ++j) in.omega_rad_s(j) += noise(k, j, config_.rate_noise_sd_rad_s);
   }
+  Vec3 u;
+  if (continuous()) {
+    u = controller_.output(in, controller_state_, &continuous_signals_);
+  } else {
+    u = controller_.update(in, T);
+  }
+  if (delay_samples_ > 0) {
+    // Pure delay: the command of d samples ago (the trim surfaces before the first d samples).
+    delay_line_.push_back(u);
+    if (static_cast<long>(delay_line_.size()) > delay_samples_) {
+      u = delay_line_.front();
+      delay_line_.pop_front();
+    } else {
+      u = setup_.trim.u.surfaces_rad;
+    }
+  }
+  main_.cmd.head<3>() = u;
   if (reference_) {
-    last_disturbance_ = disturbance(t, main_.z, main_.cmd, in);
+    last_disturbance_ = disturbance(t, main_.z, main_.cmd, truth);
     Flight& r = reference_->flight;
-    outer_sample(t, r);
+    outer_sample(t, r, false);
     const control::RateInput rin = rate_input(r.z, r.cmd, r.omega_cmd);
     r.cmd.head<3>() = controller_.nominal_baseline(rin) + reference_->u_l1;
     // u̇_L1,ref = −K_D(u_L1,ref + δ(x_ref, t)): C(s)/λ with λ = 1 (NOTES §5).

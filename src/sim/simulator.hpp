@@ -3,6 +3,7 @@
 // written, shared by `simulate` and the linearisation of closed_loop_modes.hpp.
 
 #include <Eigen/Core>
+#include <deque>
 #include <optional>
 #include <string>
 
@@ -64,7 +65,9 @@ class Simulator {
   /// δ = G⁻¹(ω̇_true − f) − δ_surf at the plant state z and time t.
   Vec3 disturbance(double t, const Vec& z, const Vec& cmd, const control::RateInput& in) const;
   /// The attitude loop (or the scenario's rate command) and the throttle law.
-  void outer_sample(double t, Flight& f) const;
+  void outer_sample(double t, Flight& f, bool measured) const;
+  /// Measurement noise of channel c at controller sample k (0 without noise).
+  double noise(long k, int c, double sd) const;
 
   const ClosedLoopSetup& setup_;
   const SimConfig& config_;
@@ -82,6 +85,9 @@ class Simulator {
   };
   std::optional<Reference> reference_;
   Vec3 last_disturbance_ = Vec3::Zero();
+  std::deque<Vec3> delay_line_;  ///< surface commands waiting for the input delay
+  long delay_samples_ = 0;
+  bool noisy_ = false;
 };
 
 /// [α, β, φ] of a plant state.

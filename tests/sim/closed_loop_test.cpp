@@ -160,5 +160,50 @@ TEST(ClosedLoop, RejectsMisuse) {
   EXPECT_THROW(simulate(setup(control::ControllerKind::mrac), cfg), Error);
 }
 
+// Pure input delay: the surface command reaching the plant at t is the controller's output of
+// t − 0.2 s (200 samples at 1 kHz), exactly; before that the trim surfaces.
+TEST(ClosedLoop, InputDelayAppliesTheCommandOfTheDelayEarlier) {
+  SimConfig cfg;
+  cfg.duration_s = 1.5;
+  cfg.ideal_actuators = true;
+  cfg.log_every = 1;
+  cfg.input_delay_s = 0.2;
+  cfg.commands = {step(0, 0.5, 1.0 * kDeg)};
+  const SimResult r = simulate(setup(control::ControllerKind::ndi), cfg);
+  ASSERT_EQ(r.status, RunStatus::ok) << r.reason;
+  for (std::size_t k = 0; k < r.log.size(); ++k) {
+    const Eigen::Vector3d expected =
+        k >= 200 ? r.log[k - 200].signals.u : cruise().trim.u.surfaces_rad;
+    ASSERT_EQ(r.log[k].surface_cmd_rad, expected) << "sample " << k;
+  }
+}
+
+// A constant rate-sensor bias b (noise source ≡ 1, σ = 1 deg/s on p only): NDI drives the
+// measured rate to zero, so the true rate settles at −b (the reference model
+// ṗ = −ω_p(p + b) with exact inversion; ideal actuators, 1e-4 s sampling: hold error ≪ 1 %).
+TEST(ClosedLoop, RateSensorBiasMovesTheTrueRateByMinusTheBias) {
+  SimConfig cfg;
+  cfg.duration_s = 4.0;
+  cfg.plant_dt_s = cfg.controller_dt_s = 1e-4;
+  cfg.ideal_actuators = true;
+  cfg.rate_noise_sd_rad_s = 1.0 * kDeg;
+  cfg.standard_normal = [](long, int channel) { return channel == 0 ? 1.0 : 0.0; };
+  const SimResult r = simulate(setup(control::ControllerKind::ndi), cfg);
+  ASSERT_EQ(r.status, RunStatus::ok) << r.reason;
+  // 4 s = 20 time constants of ω_p = 5 rad/s: e^{−20} ≈ 2e-9 of the bias left.
+  EXPECT_NEAR(r.log.back().x(airframe::state_index::p), -1.0 * kDeg, 1e-3 * kDeg);
+  EXPECT_NEAR(r.log.back().x(airframe::state_index::q), 0.0, 1e-3 * kDeg);
+}
+
+TEST(ClosedLoop, NoiseNeedsASourceAndDelayNeedsTheSampledMode) {
+  SimConfig cfg;
+  cfg.rate_noise_sd_rad_s = 0.01;
+  EXPECT_THROW(simulate(setup(control::ControllerKind::ndi), cfg), Error);
+  cfg.rate_noise_sd_rad_s = 0.0;
+  cfg.input_delay_s = 0.01;
+  cfg.mode = ControllerMode::continuous;
+  EXPECT_THROW(simulate(setup(control::ControllerKind::ndi), cfg), Error);
+}
+
 }  // namespace
 }  // namespace l1andi::sim

@@ -97,6 +97,17 @@ struct SimConfig {
   bool ideal_actuators = false;  ///< surfaces follow the commands exactly (no lag, no limits)
   bool reference_system = false;  ///< fly the reference system alongside (L1-ANDI and L1 only)
   double saturation_limit_s = 1.0;
+  /// Pure time delay of the surface commands at the plant input, s, rounded to whole controller
+  /// samples (the controller's own laws see the undelayed command, as in a real loop). Delay and
+  /// noise are features of the sampled mode.
+  double input_delay_s = 0.0;
+  /// Sensor noise (standard deviations) on the measurements the controller receives: the rates
+  /// (rad/s) and the angles α, β, φ, θ (rad). The nominal model f1, G1 is evaluated at the true
+  /// state. Needs `standard_normal`.
+  double rate_noise_sd_rad_s = 0.0, angle_noise_sd_rad = 0.0;
+  /// Deterministic N(0, 1) draws by (controller sample index, channel 0…6): 0-2 rates, 3-5 α β φ,
+  /// 6 θ. A campaign supplies a counter-based generator, so runs are reproducible in any order.
+  std::function<double(long sample, int channel)> standard_normal;
   int log_every = 10;  ///< log one sample in this many plant steps
   /// Called now and then with the simulated time (for progress lines); may be empty.
   std::function<void(double t_s)> progress;
@@ -130,7 +141,7 @@ struct SimResult {
   std::vector<LogSample> log;
 };
 
-/// Flies one run from the setup's trim point. Outcomes are statuses, never throws (except for
+/// Flies one run from the setup's trim point. Throws for noise without `standard_normal`. Outcomes are statuses, never throws (except for
 /// misuse: non-positive steps, a controller step not a multiple of the plant step, a reference
 /// system for an unfiltered controller, a missing model).
 SimResult simulate(const ClosedLoopSetup& setup, const SimConfig& config);
