@@ -66,8 +66,9 @@ target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)
 l1andi_add_test(tune_tests
   tune/optimiser_test.cpp
   tune/l1_tuning_test.cpp
-  tune/shipped_design_test.cpp)
-target_link_libraries(tune_tests PRIVATE l1andi_tune l1andi_design l1andi_report)
+  tune/shipped_design_test.cpp
+  tune/closed_loop_tuning_test.cpp)
+target_link_libraries(tune_tests PRIVATE l1andi_tune l1andi_design l1andi_app l1andi_report)
 
 # The paper's claims on the shipped design (every scenario x controller, about 3 s).
 l1andi_add_test(app_tests

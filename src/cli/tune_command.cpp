@@ -6,6 +6,7 @@
 #include <ctime>
 #include <iostream>
 
+#include "l1andi/app/tuning_closed_loop.hpp"
 #include "l1andi/core/version.hpp"
 #include "l1andi/design/design_file.hpp"
 #include "l1andi/design/json_input.hpp"
@@ -32,9 +33,11 @@ CLI::App* add_tune_command(CLI::App& app, TuneOptions& o) {
   CLI::App* cmd = app.add_subcommand(
       "tune",
       "Gain synthesis: search K_D, Gamma and diag Q (ranges in /tuning) for the smallest "
-      "performance bound gamma1/sqrt(Gamma) of (42) at the worst envelope point under the "
-      "L1-norm condition (16) with margin, the adaptation sample-time limit and the actuator "
-      "bandwidth. Prints a JSON summary; -o writes the tuned design.");
+      "performance bound gamma1/sqrt(Gamma) of (42) at the worst envelope point (or the "
+      "simulated rate-error integral, or a mix) under the L1-norm condition (16) with margin, "
+      "the adaptation sample-time limit, the actuator bandwidth, and (when /tuning gives them) "
+      "the closed-loop least damping zeta_min and the time-delay margin tau_min_s. Prints a JSON "
+      "summary; -o writes the tuned design.");
   cmd->add_option("DESIGN", o.design, "design file (designs/*.json)")->required();
   cmd->add_option("-o,--output", o.output,
                   "write the tuned design here (atomically; not written when infeasible)");
@@ -43,8 +46,8 @@ CLI::App* add_tune_command(CLI::App& app, TuneOptions& o) {
                   "/tuning/backend)")
       ->check(CLI::IsMember({"nlopt", "ipopt"}));
   cmd->add_option("--objective", o.objective,
-                  "bound (default); sim and mixed need the simulation scenarios (not available "
-                  "yet) (overrides /tuning/objective)")
+                  "bound (default), sim (rate-error integral over /tuning/sim_scenarios) or "
+                  "mixed (overrides /tuning/objective)")
       ->check(CLI::IsMember({"bound", "sim", "mixed"}));
   cmd->add_option("--seed", o.seed, "seed of the global stage (overrides /tuning/seed)");
   cmd->add_option("--max-evaluations", o.max_evaluations,
@@ -77,10 +80,12 @@ int run_tune(const TuneOptions& o) {
       if (now - last < std::chrono::milliseconds(200)) return;
       last = now;
       std::cerr << "\rtune (" << tune::to_string(setup.spec.backend) << "): " << n
-                << " evaluations, best gamma1/sqrt(Gamma) = " << best << "    " << std::flush;
+                << " evaluations, best " << tune::to_string(setup.spec.objective)
+                << " objective = " << best << "    " << std::flush;
     };
   }
-  const tune::TuneResult r = tune::tune(setup.spec, setup.points, setup.start, cb);
+  const tune::ClosedLoopModel model = app::tuning_closed_loop(d, setup.spec);
+  const tune::TuneResult r = tune::tune(setup.spec, setup.points, setup.start, cb, &model);
   if (terminal) std::cerr << "\r" << std::string(78, ' ') << "\r" << std::flush;
 
   nlohmann::json summary =

@@ -63,6 +63,27 @@ TuningSetup tuning_setup(const Design& d) {
   spec.adaptation_regressor = t.value("adaptation_regressor", spec.adaptation_regressor);
   spec.seed = t.value("seed", spec.seed);
   spec.max_evaluations = t.value("max_evaluations", spec.max_evaluations);
+  if (t.contains("zeta_min")) spec.zeta_min = t.at("zeta_min").get<double>();
+  spec.zeta_min_frequency_rad_s =
+      t.value("zeta_min_frequency_rad_s", spec.zeta_min_frequency_rad_s);
+  if (t.contains("tau_min_s")) spec.tau_min_s = t.at("tau_min_s").get<double>();
+  spec.mixed_weight = t.value("mixed_weight", spec.mixed_weight);
+  spec.sim_max_evaluations = t.value("sim_max_evaluations", spec.sim_max_evaluations);
+  if (t.contains("sim_scenarios")) {
+    const nlohmann::json& names = t.at("sim_scenarios");
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      const std::string name = names.at(k).get<std::string>();
+      const bool known = std::any_of(d.scenarios.begin(), d.scenarios.end(),
+                                     [&](const ScenarioSpec& sc) { return sc.name == name; });
+      if (!known) {
+        std::string list;
+        for (const ScenarioSpec& sc : d.scenarios) list += (list.empty() ? "" : ", ") + sc.name;
+        throw InputError(file, "/tuning/sim_scenarios/" + std::to_string(k),
+                         "no scenario '" + name + "' in /scenarios (known: " + list + ")");
+      }
+      spec.sim_scenarios.push_back(name);
+    }
+  }
   spec.sample_time_s = d.controller_sample_time_s;
   const std::string objective = t.value("objective", std::string("bound"));
   spec.objective = objective == "sim"     ? tune::Objective::sim
@@ -125,12 +146,6 @@ TuningSetup tuning_setup(const Design& d) {
     spec.validate();
   } catch (const Error& e) {
     throw InputError(file, "/tuning/" + e.subject(), e.what());
-  }
-  if (spec.objective != tune::Objective::bound) {
-    throw InputError(file, "/tuning/objective",
-                     "objective '" + objective +
-                         "' needs the simulation scenarios, which are not available yet; use "
-                         "'bound'");
   }
   return s;
 }

@@ -34,6 +34,16 @@ nlohmann::json figures_json(const tune::TuningFigures& f) {
           {"bound35", f.bound35},
           {"gamma1", finite_or_null(f.gamma1)},
           {"bound42_x", finite_or_null(f.objective)},
+          {"time_delay_margin_s", f.time_delay_margin_s},
+          {"closed_loop_min_damping", f.damping ? nlohmann::json(f.damping->damping) : nullptr},
+          {"closed_loop_min_damping_frequency_rad_s",
+           f.damping ? nlohmann::json(f.damping->frequency_rad_s) : nullptr},
+          {"closed_loop_stable", f.damping ? nlohmann::json(f.damping->stable) : nullptr},
+          {"sim_objective", f.sim ? nlohmann::json(f.sim->value) : nullptr},
+          {"sim_objective_per_scenario",
+           f.sim ? nlohmann::json(f.sim->per_scenario) : nlohmann::json(nullptr)},
+          {"sim_status", f.sim ? nlohmann::json(f.sim->status) : nlohmann::json(nullptr)},
+          {"mixed_objective", f.mixed ? nlohmann::json(*f.mixed) : nullptr},
           {"constraints", c}};
 }
 
@@ -47,13 +57,25 @@ nlohmann::json tune_summary_json(const tune::TuningSpec& spec, const tune::TuneR
   j["objective"] = tune::to_string(spec.objective);
   j["status"] = tune::to_string(r.status);
   j["message"] = r.message;
-  j["objective_before"] = finite_or_null(r.before.objective);
-  j["objective_after"] = finite_or_null(r.after.objective);
+  j["objective_before"] = finite_or_null(r.objective_before);
+  j["objective_after"] = finite_or_null(r.objective_after);
   j["K_D"] = r.after.gains.K_D;
   j["Gamma"] = r.after.gains.Gamma;
   j["Q"] = vec3(r.after.gains.q);
   j["omega_rad_s"] = vec3(r.after.gains.omega_rad_s);
   j["condition_value"] = r.after.condition_value_upper;
+  j["zeta_min"] = spec.zeta_min ? nlohmann::json(*spec.zeta_min) : nullptr;
+  j["closed_loop_min_damping"] =
+      r.after.damping ? nlohmann::json(r.after.damping->damping) : nullptr;
+  j["closed_loop_min_damping_frequency_rad_s"] =
+      r.after.damping ? nlohmann::json(r.after.damping->frequency_rad_s) : nullptr;
+  j["tau_min_s"] = spec.tau_min_s ? nlohmann::json(*spec.tau_min_s) : nullptr;
+  j["time_delay_margin_s"] = r.after.time_delay_margin_s;
+  if (spec.objective != tune::Objective::bound) {
+    j["sim_scenarios"] = spec.sim_scenarios;
+    j["sim_evaluations"] = r.sim_evaluations;
+    if (spec.objective == tune::Objective::mixed) j["mixed_weight"] = spec.mixed_weight;
+  }
   j["worst_point"] = r.after.worst_point;
   j["active_constraints"] = r.active_constraints;
   if (r.status == tune::TuneStatus::infeasible) {
@@ -82,6 +104,7 @@ nlohmann::json tune_summary_json(const tune::TuningSpec& spec, const tune::TuneR
   j["uncertainty"] = u;
   j["before"] = figures_json(r.before);
   j["after"] = figures_json(r.after);
+  if (r.bound_optimal) j["bound_optimal"] = figures_json(*r.bound_optimal);
   const analysis::L1DesignAnalysis& a = r.analysis_after;
   j["analysis_at_worst_point"] = {
       {"h1_l1_norm", a.h1.value},
@@ -104,7 +127,10 @@ nlohmann::json tune_history_json(const tune::TuneResult& r) {
                   {"Gamma", e.gains.Gamma},
                   {"Q", vec3(e.gains.q)},
                   {"omega_rad_s", vec3(e.gains.omega_rad_s)},
+                  {"stage", e.stage},
                   {"objective", finite_or_null(e.objective)},
+                  {"sim_objective", e.sim_objective ? nlohmann::json(*e.sim_objective) : nullptr},
+                  {"closed_loop_min_damping", e.damping ? nlohmann::json(*e.damping) : nullptr},
                   {"constraints", e.constraints}});
   }
   return {{"constraint_names", r.constraint_names}, {"evaluations", ev}};

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <sstream>
 
 #include "l1andi/core/error.hpp"
@@ -71,7 +72,8 @@ H1Norms h1_norms(const TuningSpec& spec, const std::vector<EnvelopePoint>& point
 }
 
 TuningFigures figures(const TuningSpec& spec, const std::vector<EnvelopePoint>& points,
-                      const Gains& g, double tol, H1Cache* cache) {
+                      const Gains& g, double tol, H1Cache* cache, const ClosedLoopModel* model,
+                      bool with_sim) {
   TuningFigures f;
   f.gains = g;
   const UncertaintyBounds& u = spec.uncertainty;
@@ -110,7 +112,35 @@ TuningFigures figures(const TuningSpec& spec, const std::vector<EnvelopePoint>& 
   }
   f.constraints.push_back({"filter_bandwidth", spec.lambda_min * g.K_D,
                            spec.filter_bandwidth_fraction * spec.actuator_bandwidth_rad_s});
+  // NOTES §2: the nominal L1 loop broken at the plant input, at λ = 1 (largest crossover).
+  f.time_delay_margin_s = time_delay_margin_s(g.K_D, spec.actuator_bandwidth_rad_s);
+  if (spec.tau_min_s) {
+    f.constraints.push_back({"time_delay_margin", f.time_delay_margin_s, *spec.tau_min_s, true});
+  }
+  if (model != nullptr && model->damping) {
+    DampingFigure d = model->damping(g);
+    if (!std::isfinite(d.damping)) d = {-1.0, d.frequency_rad_s, false};  // never a NaN limit
+    f.damping = d;
+    if (spec.zeta_min) {
+      f.constraints.push_back(
+          {"closed_loop_damping@" + model->damping_point, d.damping, *spec.zeta_min, true});
+    }
+  }
+  if (with_sim && model != nullptr && model->sim_cost) f.sim = model->sim_cost(g);
   return f;
+}
+
+// The largest λK_D with τ(λK_D) ≥ τ_min (τ decreases in a: ω_c grows and φ_m falls), by
+// bisection on ln a, from below (the returned a meets the limit).
+double delay_margin_cap(double tau_min, double actuator_bandwidth) {
+  double hi = std::numbers::pi / (2.0 * tau_min);  // the actuator only lowers τ
+  if (time_delay_margin_s(hi, actuator_bandwidth) >= tau_min) return hi;
+  double lo = hi * 1e-12;
+  for (int k = 0; k < 200 && hi / lo > 1.0 + 1e-14; ++k) {
+    const double mid = std::sqrt(lo * hi);
+    (time_delay_margin_s(mid, actuator_bandwidth) >= tau_min ? lo : hi) = mid;
+  }
+  return lo;
 }
 
 // The free variables: K_D, Γ, q1..q3 and (when freed) ω_p, ω_q, ω_r, each searched as its log.
@@ -202,6 +232,33 @@ void TuningSpec::validate() const {
   }
   require_positive(inner_tolerance, "inner_tolerance");
   require_positive(final_tolerance, "final_tolerance");
+  if (zeta_min && !(std::isfinite(*zeta_min) && *zeta_min > 0.0 && *zeta_min < 1.0)) {
+    throw Error("zeta_min", "zeta_min must be in (0, 1), got " + std::to_string(*zeta_min));
+  }
+  require_positive(zeta_min_frequency_rad_s, "zeta_min_frequency_rad_s", true);
+  if (tau_min_s) require_positive(*tau_min_s, "tau_min_s");
+  if (!(mixed_weight >= 0.0 && mixed_weight <= 1.0)) {
+    throw Error("mixed_weight", "mixed_weight must be in [0, 1], got " + std::to_string(mixed_weight));
+  }
+  if (objective != Objective::bound && sim_scenarios.empty()) {
+    throw Error("sim_scenarios", std::string("objective '") + to_string(objective) +
+                                     "' needs at least one scenario in sim_scenarios");
+  }
+  if (sim_max_evaluations < 10) {
+    throw Error("sim_max_evaluations",
+                "sim_max_evaluations must be >= 10, got " + std::to_string(sim_max_evaluations));
+  }
+}
+
+double time_delay_margin_s(double a, double actuator_bandwidth_rad_s) {
+  if (!(a > 0.0)) return kInf;
+  const double wa = actuator_bandwidth_rad_s;
+  if (!std::isfinite(wa)) return std::numbers::pi / (2.0 * a);
+  // |L(jω)| = 1: ω⁴ + ω_a²ω² − a²ω_a² = 0, written without cancellation for a ≪ ω_a.
+  const double r = a / wa;
+  const double wc = a * std::sqrt(2.0 / (1.0 + std::sqrt(1.0 + 4.0 * r * r)));
+  const double phase_margin = 0.5 * std::numbers::pi - std::atan(wc / wa);
+  return phase_margin / wc;
 }
 
 double TuningFigures::max_normalised_violation() const {
@@ -224,31 +281,40 @@ Eigen::Vector3d adaptation_step_limits(const Gains& g, const std::vector<Envelop
 }
 
 TuningFigures evaluate_gains(const TuningSpec& spec, const std::vector<EnvelopePoint>& points,
-                             const Gains& gains, double tolerance) {
+                             const Gains& gains, double tolerance, const ClosedLoopModel* model,
+                             bool with_sim) {
   if (points.empty()) throw Error("envelope", "the envelope has no points");
-  return figures(spec, points, gains, tolerance, nullptr);
+  return figures(spec, points, gains, tolerance, nullptr, model, with_sim);
 }
 
 TuneResult tune(const TuningSpec& spec, const std::vector<EnvelopePoint>& points,
-                const Gains& start, const TuneCallbacks& callbacks) {
+                const Gains& start, const TuneCallbacks& callbacks, const ClosedLoopModel* model) {
   const auto t0 = std::chrono::steady_clock::now();
   spec.validate();
   if (points.empty()) throw Error("envelope", "the envelope has no points");
-  if (spec.objective != Objective::bound) {
+  if (spec.zeta_min && !(model != nullptr && model->damping)) {
+    throw Error("zeta_min",
+                "the closed-loop damping constraint needs the linearised closed loop "
+                "(a ClosedLoopModel with damping)");
+  }
+  const bool staged = spec.objective != Objective::bound;
+  if (staged && !(model != nullptr && model->sim_cost)) {
     throw Error("objective", std::string("objective '") + to_string(spec.objective) +
-                                 "' needs the simulation scenarios, which are not available yet; "
-                                 "use 'bound'");
+                                 "' needs the simulated cost (a ClosedLoopModel with sim_cost)");
   }
   TuneResult res;
   res.backend = spec.backend;
 
-  // filter_bandwidth, λmin K_D ≤ fraction·ω_act, is a bound on K_D alone: it is searched as the
-  // upper end of the K_D range, so that an infeasible search cannot trade it against (16) (the
-  // condition then shows as the constraint that cannot be met). It stays in the constraint list
-  // for the report; with K_D.min above it the result is `infeasible` naming it.
+  // filter_bandwidth, λmin K_D ≤ fraction·ω_act, and time_delay_margin, τ(K_D) ≥ τ_min, are
+  // bounds on K_D alone: they are searched as the upper end of the K_D range, so that an
+  // infeasible search cannot trade them against (16) or the damping (those then show as the
+  // constraint that cannot be met). They stay in the constraint list for the report; with K_D.min
+  // above them the result is `infeasible` naming one.
   TuningSpec search = spec;
-  const double cap =
-      spec.filter_bandwidth_fraction * spec.actuator_bandwidth_rad_s / spec.lambda_min;
+  double cap = spec.filter_bandwidth_fraction * spec.actuator_bandwidth_rad_s / spec.lambda_min;
+  if (spec.tau_min_s) {
+    cap = std::min(cap, delay_margin_cap(*spec.tau_min_s, spec.actuator_bandwidth_rad_s));
+  }
   search.K_D.max = std::max(spec.K_D.min, std::min(spec.K_D.max, cap));
   const std::vector<Variable> all = variables(search);
   std::vector<Variable> free;
@@ -258,57 +324,73 @@ TuneResult tune(const TuningSpec& spec, const std::vector<EnvelopePoint>& points
     *x = std::clamp(*x, v.range.min, v.range.max);
     if (!v.range.fixed()) free.push_back(v);
   }
-  auto gains_of = [&](const Eigen::VectorXd& y) {
-    Gains g = base;
-    for (std::size_t k = 0; k < free.size(); ++k) {
-      *free[k].field(g, free[k].index) = std::exp(y(static_cast<Eigen::Index>(k)));
+  auto gains_of = [](const Gains& from, const std::vector<Variable>& vars,
+                     const Eigen::VectorXd& y) {
+    Gains g = from;
+    for (std::size_t k = 0; k < vars.size(); ++k) {
+      *vars[k].field(g, vars[k].index) = std::exp(y(static_cast<Eigen::Index>(k)));
     }
     return g;
   };
-
-  H1Cache cache;
-  const TuningFigures start_figures = figures(spec, points, base, spec.inner_tolerance, &cache);
-  for (const ConstraintValue& c : start_figures.constraints) res.constraint_names.push_back(c.name);
-  double best = kInf;
-
-  Gains tuned = base;
-  OptimiserResult opt;
-  if (!free.empty()) {
+  auto problem_over = [&](const std::vector<Variable>& vars, Gains from) {
     OptimisationProblem p;
-    const Eigen::Index n = static_cast<Eigen::Index>(free.size());
+    const Eigen::Index n = static_cast<Eigen::Index>(vars.size());
     p.lower.resize(n);
     p.upper.resize(n);
     p.start.resize(n);
     for (Eigen::Index k = 0; k < n; ++k) {
-      const Variable& v = free[static_cast<std::size_t>(k)];
+      const Variable& v = vars[static_cast<std::size_t>(k)];
       p.lower(k) = std::log(v.range.min);
       p.upper(k) = std::log(v.range.max);
-      p.start(k) = std::clamp(std::log(*v.field(base, v.index)), p.lower(k), p.upper(k));
+      p.start(k) = std::clamp(std::log(*v.field(from, v.index)), p.lower(k), p.upper(k));
     }
     p.constraint_names = res.constraint_names;
+    return p;
+  };
+
+  H1Cache cache;
+  const TuningFigures start_figures =
+      figures(spec, points, base, spec.inner_tolerance, &cache, model, false);
+  for (const ConstraintValue& c : start_figures.constraints) res.constraint_names.push_back(c.name);
+  double best = kInf;
+  // Logs one evaluation and returns the constraint vector with the backoff.
+  auto record = [&](const TuningFigures& f, int stage, double objective_value) {
+    ProblemValues v;
+    v.constraints.resize(static_cast<Eigen::Index>(f.constraints.size()));
+    EvaluationRecord rec;
+    rec.index = static_cast<int>(res.history.size());
+    rec.stage = stage;
+    rec.gains = f.gains;
+    rec.objective = f.objective;
+    if (f.sim) rec.sim_objective = f.sim->value;
+    if (f.damping) rec.damping = f.damping->damping;
+    for (std::size_t i = 0; i < f.constraints.size(); ++i) {
+      rec.constraints.push_back(f.constraints[i].normalised());
+      v.constraints(static_cast<Eigen::Index>(i)) = f.constraints[i].normalised() + kBackoff;
+    }
+    if (v.max_constraint() <= 0.0) best = std::min(best, objective_value);
+    res.history.push_back(std::move(rec));
+    if (callbacks.progress) callbacks.progress(static_cast<int>(res.history.size()), best);
+    return v;
+  };
+
+  // Stage 1: the bound (42), every constraint, the chosen back end.
+  Gains tuned = base;
+  OptimiserResult opt;
+  if (!free.empty()) {
+    OptimisationProblem p = problem_over(free, base);
     p.evaluate = [&](const Eigen::VectorXd& y) {
-      const TuningFigures f = figures(spec, points, gains_of(y), spec.inner_tolerance, &cache);
-      ProblemValues v;
+      const TuningFigures f = figures(spec, points, gains_of(base, free, y), spec.inner_tolerance,
+                                      &cache, model, false);
+      ProblemValues v = record(f, 1, f.objective);
       v.objective = search_objective(f, spec.condition_margin);
-      v.constraints.resize(static_cast<Eigen::Index>(f.constraints.size()));
-      EvaluationRecord rec;
-      rec.index = static_cast<int>(res.history.size());
-      rec.gains = f.gains;
-      rec.objective = f.objective;
-      for (std::size_t i = 0; i < f.constraints.size(); ++i) {
-        rec.constraints.push_back(f.constraints[i].normalised());
-        v.constraints(static_cast<Eigen::Index>(i)) = f.constraints[i].normalised() + kBackoff;
-      }
-      if (v.max_constraint() <= 0.0) best = std::min(best, f.objective);
-      res.history.push_back(std::move(rec));
-      if (callbacks.progress) callbacks.progress(static_cast<int>(res.history.size()), best);
       return v;
     };
     OptimiserOptions oo;
     oo.max_evaluations = spec.max_evaluations;
     oo.seed = spec.seed;
     opt = minimise(spec.backend, p, oo);
-    tuned = gains_of(opt.y);
+    tuned = gains_of(base, free, opt.y);
     res.message = opt.message;
   } else {
     opt.status = OptimiserStatus::converged;
@@ -332,10 +414,69 @@ TuneResult tune(const TuningSpec& spec, const std::vector<EnvelopePoint>& points
     }
   }
 
-  // Re-certify both points at the final tolerance, without the cache.
-  res.before = figures(spec, points, start, spec.final_tolerance, nullptr);
-  res.after = figures(spec, points, tuned, spec.final_tolerance, nullptr);
+  // Re-certify at the final tolerance, without the cache.
+  res.before = figures(spec, points, start, spec.final_tolerance, nullptr, model, staged);
+  res.after = figures(spec, points, tuned, spec.final_tolerance, nullptr, model, false);
+  OptimiserStatus final_status = opt.status;
+
+  // Stage 2 (sim, mixed): local COBYLA from the bound-optimal point, every constraint kept, Γ
+  // held (the ridge above: the simulation sees Γ·P only). Only from a feasible stage 1.
+  if (staged && !free.empty() && res.after.max_normalised_violation() <= 0.0) {
+    res.after = figures(spec, points, tuned, spec.final_tolerance, nullptr, model, true);
+    res.bound_optimal = res.after;
+    const double b_star = res.after.objective, J_star = res.after.sim->value;
+    const double w = spec.mixed_weight;
+    auto mixed_of = [&](double b, double J) { return w * b / b_star + (1.0 - w) * J / J_star; };
+    std::vector<Variable> free2;
+    const bool q_free = std::any_of(free.begin(), free.end(), [](const Variable& v) {
+      return v.name.rfind("Q_diag", 0) == 0;
+    });
+    for (const Variable& v : free) {
+      if (!(v.name == "Gamma" && q_free)) free2.push_back(v);
+    }
+    const Gains base2 = tuned;
+    OptimisationProblem p2 = problem_over(free2, base2);
+    p2.evaluate = [&](const Eigen::VectorXd& y) {
+      const TuningFigures f = figures(spec, points, gains_of(base2, free2, y),
+                                      spec.inner_tolerance, &cache, model, true);
+      const double J = f.sim->value;
+      const double value =
+          spec.objective == Objective::sim
+              ? J
+              : mixed_of(std::exp(search_objective(f, spec.condition_margin)), J);
+      ProblemValues v = record(f, 2, value);
+      v.objective = std::log(std::max(value, 1e-300));  // J and the mixed value are > 0
+      return v;
+    };
+    OptimiserOptions o2;
+    o2.max_evaluations = spec.sim_max_evaluations;
+    o2.global_fraction = 0.0;  // local only: every evaluation is a set of simulations
+    o2.x_tolerance = 1e-3;
+    o2.initial_step_fraction = 0.02;
+    const int before2 = static_cast<int>(res.history.size());
+    const OptimiserResult opt2 = minimise_nlopt(p2, o2);
+    res.sim_evaluations = static_cast<int>(res.history.size()) - before2;
+    tuned = gains_of(base2, free2, opt2.y);
+    res.after = figures(spec, points, tuned, spec.final_tolerance, nullptr, model, true);
+    res.message += "; " + std::string(to_string(spec.objective)) + " stage: " + opt2.message;
+    final_status = opt2.status;
+    if (spec.objective == Objective::mixed) {
+      auto set_mixed = [&](TuningFigures& f) {
+        if (f.sim) f.mixed = mixed_of(f.objective, f.sim->value);
+      };
+      set_mixed(res.before);
+      set_mixed(res.after);
+      set_mixed(*res.bound_optimal);
+    }
+  }
   res.evaluations = static_cast<int>(res.history.size());
+  auto chosen = [&](const TuningFigures& f) {
+    if (spec.objective == Objective::sim) return f.sim ? f.sim->value : kInf;
+    if (spec.objective == Objective::mixed) return f.mixed ? *f.mixed : kInf;
+    return f.objective;
+  };
+  res.objective_before = chosen(res.before);
+  res.objective_after = chosen(res.after);
 
   const auto worst_it = std::max_element(res.after.constraints.begin(), res.after.constraints.end(),
                                          [](const ConstraintValue& a, const ConstraintValue& b) {
@@ -348,14 +489,14 @@ TuneResult tune(const TuningSpec& spec, const std::vector<EnvelopePoint>& points
                                                      : worst_it->value - worst_it->limit;
     std::ostringstream os;
     os << "no point meets every constraint within the bounds; the least violated one found "
-          "exceeds "
+          "misses "
        << worst_it->name << ": " << worst_it->value << (worst_it->lower_limit ? " < " : " > ")
        << worst_it->limit << " (" << opt.message << ")";
     res.message = os.str();
   } else {
-    res.status = opt.status == OptimiserStatus::converged         ? TuneStatus::converged
-                 : opt.status == OptimiserStatus::max_evaluations ? TuneStatus::max_evaluations
-                                                                  : TuneStatus::stopped;
+    res.status = final_status == OptimiserStatus::converged         ? TuneStatus::converged
+                 : final_status == OptimiserStatus::max_evaluations ? TuneStatus::max_evaluations
+                                                                    : TuneStatus::stopped;
   }
   for (const ConstraintValue& c : res.after.constraints) {
     if (c.normalised() > -kActive) res.active_constraints.push_back(c.name);

@@ -91,9 +91,10 @@ OptimiserResult minimise_nlopt(const OptimisationProblem& p, const OptimiserOpti
       if (m > 0) local.add_inequality_mconstraint(constraints, &ctx, tol);
       local.set_maxeval(local_budget);
       local.set_xtol_rel(o.x_tolerance);
-      // Initial simplex: a tenth of the box (COBYLA's default, half the box, wastes evaluations).
+      // Initial simplex: a tenth of the box by default (COBYLA's own, half the box, wastes
+      // evaluations).
       std::vector<double> step(n);
-      for (unsigned i = 0; i < n; ++i) step[i] = 0.1 * (p.upper(i) - p.lower(i));
+      for (unsigned i = 0; i < n; ++i) step[i] = o.initial_step_fraction * (p.upper(i) - p.lower(i));
       local.set_initial_step(step);
       const nlopt::result res = local.optimize(y, f);
       r.status = res == nlopt::MAXEVAL_REACHED ? OptimiserStatus::max_evaluations

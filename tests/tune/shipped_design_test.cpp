@@ -27,9 +27,13 @@ const Shipped& shipped() {
   return s;
 }
 
+// The bound-only problem (the design's ζ_min dropped): both back ends from the paper gains.
+// With the damping constraint Ipopt, a local method, stalls at a kink of the least damping from
+// there (closed_loop_tuning_test.cpp, README).
 TuneResult run(Backend b) {
   TuningSpec spec = shipped().setup.spec;
   spec.backend = b;
+  spec.zeta_min.reset();
   return tune(spec, shipped().setup.points, shipped().setup.start);
 }
 
@@ -126,7 +130,8 @@ TEST_F(RoundTrip, TunedDesignReloadsWithTheTunersFigures) {
   EXPECT_EQ(d.rate_controller.K_D, r.after.gains.K_D);
   EXPECT_EQ(d.rate_controller.Gamma, r.after.gains.Gamma);
   for (int k = 0; k < 3; ++k) EXPECT_EQ(d.rate_controller.Q(k, k), r.after.gains.q(k));
-  const design::TuningSetup s2 = design::tuning_setup(d);
+  design::TuningSetup s2 = design::tuning_setup(d);
+  s2.spec.zeta_min.reset();  // as run() tuned it
   Gains g;
   g.K_D = d.rate_controller.K_D;
   g.Gamma = d.rate_controller.Gamma;

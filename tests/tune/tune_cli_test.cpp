@@ -22,8 +22,12 @@ class TuneCli : public l1andi::testing::CliTest {};
 
 TEST_F(TuneCli, WritesTheTunedDesignHistoryAndSummary) {
   const std::string out = (dir_ / "tuned.json").string(), hist = (dir_ / "hist.json").string();
-  const RunResult r = run("tune " + quote(kCruise) + " --backend ipopt -o " + quote(out) +
-                          " --history " + quote(hist));
+  // Ipopt on the bound-only problem (/tuning without zeta_min): from the paper gains it stalls
+  // under the damping constraint (README).
+  const RunResult r = run("tune " + quote(kCruise) +
+                          " --backend ipopt --set '/tuning={\"sim_scenarios\": "
+                          "[\"cg_shift_wings_level\"]}' -o " +
+                          quote(out) + " --history " + quote(hist));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "");  // stderr is not a terminal here: no progress line
   const json s = json::parse(r.out);
@@ -47,14 +51,56 @@ TEST_F(TuneCli, WritesTheTunedDesignHistoryAndSummary) {
   EXPECT_EQ(again.exit_code, 0) << again.err;
 }
 
+TEST_F(TuneCli, TheSimObjectiveReportsJAndTheBoundOptimalStart) {
+  const RunResult r = run("tune " + quote(kCruise) +
+                          " --objective sim --max-evaluations 300 --set /tuning/sim_max_evaluations=10");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json s = json::parse(r.out);
+  EXPECT_EQ(s.at("objective"), "sim");
+  EXPECT_EQ(s.at("sim_scenarios"), json::array({"cg_shift_wings_level"}));
+  EXPECT_EQ(s.at("objective_after"), s.at("after").at("sim_objective"));
+  EXPECT_EQ(s.at("objective_before"), s.at("before").at("sim_objective"));
+  EXPECT_LE(s.at("objective_after").get<double>(),
+            s.at("bound_optimal").at("sim_objective").get<double>());
+  EXPECT_EQ(s.at("after").at("sim_status"), json::array({"ok"}));
+  EXPECT_LE(s.at("sim_evaluations").get<int>(), 10);
+}
+
 TEST_F(TuneCli, AnEmptyRangeIsBadInputNamingThePointer) {
   const RunResult r = run("tune " + quote(kCruise) + " --set '/tuning/K_D=[50, 10]'");
   expect_bad_input(r, kCruise, "/tuning/K_D/1", "max must be >= min");
 }
 
-TEST_F(TuneCli, TheSimulationObjectiveIsNotAvailableYet) {
-  const RunResult r = run("tune " + quote(kCruise) + " --objective sim");
-  expect_bad_input(r, kCruise, "/tuning/objective", "not available yet");
+TEST_F(TuneCli, AnUnknownSimScenarioIsBadInputNamingThePointer) {
+  const RunResult r = run("tune " + quote(kCruise) +
+                          " --objective sim --set '/tuning/sim_scenarios=[\"nosuch\"]'");
+  expect_bad_input(r, kCruise, "/tuning/sim_scenarios/0", "no scenario 'nosuch'");
+}
+
+TEST_F(TuneCli, TheSimObjectiveNeedsScenarios) {
+  const RunResult r =
+      run("tune " + quote(kCruise) + " --objective mixed --set '/tuning={\"zeta_min\": 0.1}'");
+  expect_bad_input(r, kCruise, "/tuning/sim_scenarios", "needs at least one scenario");
+}
+
+// An unreachable damping (Γ and Q fixed at the paper's: closed_loop_tuning_test.cpp shows ζ < 0.1
+// for every K_D): a result (exit 0, status infeasible naming the constraint), no file.
+TEST_F(TuneCli, AnUnreachableZetaMinIsInfeasibleAndWritesNoDesign) {
+  const std::string out = (dir_ / "tuned.json").string();
+  const RunResult r = run("tune " + quote(kCruise) +
+                          " --set '/tuning/Gamma=[400, 400]' --set "
+                          "'/tuning/Q_diag={\"min\": [2, 5, 10], \"max\": [2, 5, 10]}' "
+                          "--max-evaluations 200 -o " +
+                          quote(out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json s = json::parse(r.out);
+  EXPECT_EQ(s.at("status"), "infeasible");
+  EXPECT_EQ(s.at("infeasible_constraint"), "closed_loop_damping@nominal");
+  EXPECT_GT(s.at("infeasible_violation").get<double>(), 0.0);
+  EXPECT_NEAR(s.at("infeasible_violation").get<double>(),
+              s.at("zeta_min").get<double>() - s.at("closed_loop_min_damping").get<double>(),
+              1e-12);
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 TEST_F(TuneCli, GivenUncertaintyNeedsAllFourBounds) {

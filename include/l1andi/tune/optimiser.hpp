@@ -53,6 +53,7 @@ struct OptimiserOptions {
   unsigned long seed = 1;
   double global_fraction = 0.5;          ///< NLopt: share of the budget for the global stage
   double x_tolerance = 1e-7;             ///< NLopt local stage: relative step in y
+  double initial_step_fraction = 0.1;    ///< NLopt local stage: initial step, share of the box
   double ipopt_tolerance = 1e-8;         ///< Ipopt `tol`
   double finite_difference_step = 1e-5;  ///< Ipopt: central-difference step in y
 };
