@@ -82,6 +82,14 @@ add_library(l1andi_sim
   src/sim/metrics.cpp)
 target_link_libraries(l1andi_sim PUBLIC l1andi_airframe l1andi_control)
 
+# Campaign inputs: counter-based random streams (Random123 Philox, header-only) and dispersions.
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+add_library(l1andi_campaign_spec
+  src/campaign/random.cpp
+  src/campaign/dispersion.cpp)
+target_include_directories(l1andi_campaign_spec PRIVATE ${RANDOM123_INCLUDE_DIR})
+target_link_libraries(l1andi_campaign_spec PUBLIC l1andi_control)
+
 # Gain synthesis (issue 5): K_D, Gamma, Q under the L1-norm condition over the envelope, with
 # NLopt (ISRES then COBYLA) and Ipopt back ends; uncertainty bounds from the CG envelope.
 add_library(l1andi_tune
@@ -105,8 +113,10 @@ add_library(l1andi_design
   src/design/lti_files.cpp
   src/design/design_file.cpp
   src/design/scenarios.cpp
+  src/design/campaign_section.cpp
   src/design/tuning_section.cpp)
 target_link_libraries(l1andi_design PUBLIC l1andi_analysis l1andi_airframe l1andi_control l1andi_sim
+                      l1andi_campaign_spec
                       l1andi_tune nlohmann_json::nlohmann_json
                       PRIVATE valijson)
 
@@ -115,6 +125,15 @@ add_library(l1andi_app
   src/app/scenario_run.cpp
   src/app/tuning_closed_loop.cpp)
 target_link_libraries(l1andi_app PUBLIC l1andi_design l1andi_sim)
+
+# Monte Carlo campaigns (issue 6): the runner (threads, runs.jsonl, resume, shards, merge) and
+# the statistics (Boost.Math Clopper-Pearson).
+add_library(l1andi_campaign
+  src/campaign/runner.cpp
+  src/campaign/statistics.cpp)
+target_link_libraries(l1andi_campaign PUBLIC l1andi_app l1andi_report l1andi_campaign_spec
+                      Boost::headers Threads::Threads)
+target_compile_options(l1andi_campaign PRIVATE -Wno-array-bounds -Wno-restrict -Wno-stringop-overflow)
 
 # The `report` layer: JSON results and atomic output files. Only it writes documents.
 add_library(l1andi_report
@@ -127,6 +146,7 @@ target_link_libraries(l1andi_report PUBLIC l1andi_analysis l1andi_airframe l1and
 add_executable(l1andi
   src/cli/main.cpp
   src/cli/simulate_command.cpp
+  src/cli/campaign_command.cpp
   src/cli/tune_command.cpp)
 # GCC 12 reports -Warray-bounds/-Wrestrict false positives inside inlined nlohmann_json and
 # libstdc++ string code (GCC bugs 105329, 106199); they are not in our code.
@@ -134,7 +154,7 @@ set(L1ANDI_JSON_WARNING_FIXES -Wno-array-bounds -Wno-restrict -Wno-stringop-over
 target_compile_options(l1andi_design PRIVATE ${L1ANDI_JSON_WARNING_FIXES})
 target_compile_options(l1andi_report PRIVATE ${L1ANDI_JSON_WARNING_FIXES})
 target_compile_options(l1andi PRIVATE ${L1ANDI_JSON_WARNING_FIXES})
-target_link_libraries(l1andi PRIVATE l1andi_design l1andi_report CLI11::CLI11)
+target_link_libraries(l1andi PRIVATE l1andi_design l1andi_report l1andi_campaign CLI11::CLI11)
 
 # ---- Tests and benchmarks -----------------------------------------------------------------
 if(L1ANDI_BUILD_TESTS)

@@ -59,7 +59,8 @@ target_link_libraries(design_tests PRIVATE l1andi_design)
 l1andi_add_test(cli_tests
   cli/cli_test.cpp
   cli/trim_cli_test.cpp
-  cli/simulate_cli_test.cpp)
+  cli/simulate_cli_test.cpp
+  cli/campaign_cli_test.cpp)
 add_dependencies(cli_tests l1andi)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)
 
@@ -79,3 +80,9 @@ l1andi_add_test(tune_cli_tests
   tune/tune_cli_test.cpp)
 add_dependencies(tune_cli_tests l1andi)
 target_link_libraries(tune_cli_tests PRIVATE nlohmann_json::nlohmann_json)
+
+# Monte Carlo campaigns: statistics, the sampler and the runner's determinism contract.
+l1andi_add_test(campaign_tests
+  campaign/statistics_test.cpp
+  campaign/campaign_test.cpp)
+target_link_libraries(campaign_tests PRIVATE l1andi_campaign)

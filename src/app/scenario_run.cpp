@@ -28,9 +28,8 @@ PreparedDesign prepare(const design::Design& d) {
   if (p.trim.status != airframe::TrimStatus::converged &&
       p.trim.status != airframe::TrimStatus::converged_inaccurate) {
     throw design::InputError(d.file, "/flight_condition",
-                             std::string("the design does not trim (") +
-                                 to_string(p.trim.status) + "): " + p.trim.message + " " +
-                                 p.trim.binding_limit);
+                             std::string("the design does not trim (") + to_string(p.trim.status) +
+                                 "): " + p.trim.message + " " + p.trim.binding_limit);
   }
   return p;
 }
@@ -64,21 +63,22 @@ double bound35_rad_s(const control::RateControllerParams& p) {
 
 ScenarioRun run_scenario(const design::Design& d, const PreparedDesign& p,
                          const design::ScenarioSpec& s, control::ControllerKind kind,
-                         const std::function<void(double)>& progress) {
+                         const std::function<void(double)>& progress, bool linearise) {
   const auto start = std::chrono::steady_clock::now();
   ScenarioRun run;
   run.kind = kind;
   const sim::ClosedLoopSetup setup = closed_loop_setup(d, p, kind);
   sim::SimConfig config = s.config;
   config.reference_system = config.reference_system && (kind == control::ControllerKind::l1andi ||
-                                                          kind == control::ControllerKind::l1);
+                                                        kind == control::ControllerKind::l1);
   config.progress = progress;
   run.result = sim::simulate(setup, config);
   if (run.result.log.size() >= 2) {
     run.metrics = sim::compute_metrics(run.result, s.metrics_event_s, s.settling_band);
   }
-  if (kind != control::ControllerKind::ndi) run.bound35_deg_s = bound35_rad_s(setup.rate) * kRadToDeg;
-  run.modes = sim::closed_loop_modes(setup, config);
+  if (kind != control::ControllerKind::ndi)
+    run.bound35_deg_s = bound35_rad_s(setup.rate) * kRadToDeg;
+  if (linearise) run.modes = sim::closed_loop_modes(setup, config);
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return run;
 }

@@ -20,6 +20,7 @@
 #include "l1andi/lti/hinf_norm.hpp"
 #include "l1andi/lti/l1_norm.hpp"
 #include "l1andi/report/json_results.hpp"
+#include "campaign_command.hpp"
 #include "simulate_command.hpp"
 #include "tune_command.hpp"
 
@@ -227,6 +228,9 @@ int main(int argc, char** argv) {
   CLI::App* tune_cmd = l1andi::cli::add_tune_command(app, tuo);
   l1andi::cli::SimulateOptions so;
   CLI::App* simulate_cmd = l1andi::cli::add_simulate_command(app, so);
+  l1andi::cli::CampaignOptionsCli co, mo;
+  CLI::App* campaign_cmd = l1andi::cli::add_campaign_command(app, co);
+  CLI::App* merge_cmd = l1andi::cli::add_merge_command(app, mo);
 
   try {
     app.parse(argc, argv);
@@ -247,6 +251,8 @@ int main(int argc, char** argv) {
     if (trim->parsed()) return run_trim(to);
     if (tune_cmd->parsed()) return l1andi::cli::run_tune(tuo);
     if (simulate_cmd->parsed()) return l1andi::cli::run_simulate(so);
+    if (campaign_cmd->parsed()) return l1andi::cli::run_campaign_cli(co);
+    if (merge_cmd->parsed()) return l1andi::cli::run_merge_cli(mo);
     if (schema->parsed()) {
       std::cout << (markdown ? l1andi::design::design_schema_markdown()
                              : l1andi::design::design_schema_text());

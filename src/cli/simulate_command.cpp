@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "campaign_command.hpp"
 #include "l1andi/app/scenario_run.hpp"
 #include "l1andi/core/error.hpp"
 #include "l1andi/design/json_input.hpp"
@@ -65,18 +66,21 @@ CLI::App* add_simulate_command(CLI::App& app, SimulateOptions& o) {
       "--set", o.sets,
       "override any design value: /json/pointer=VALUE (VALUE as JSON, else a string); repeatable");
   cmd->add_flag("--list", o.list, "list the design's scenarios and exit");
+  cmd->add_option("--campaign-run", o.campaign_run,
+                  "replay run K of the design's /campaign exactly: prints its runs.jsonl line");
   return cmd;
 }
 
 int run_simulate(const SimulateOptions& o) {
+  if (o.campaign_run) return replay_campaign_run(o.design, o.sets, *o.campaign_run);
   std::vector<design::Override> overrides;
   for (const std::string& s : o.sets) overrides.push_back(design::parse_override(s));
   const design::Design d = design::read_design(o.design, overrides);
   if (o.list) {
     nlohmann::json j = nlohmann::json::array();
     for (const design::ScenarioSpec& s : d.scenarios) {
-      j.push_back({{"name", s.name}, {"description", s.description},
-                   {"paper_figures", s.paper_figures}});
+      j.push_back(
+          {{"name", s.name}, {"description", s.description}, {"paper_figures", s.paper_figures}});
     }
     std::cout << j.dump(2) << "\n";
     return 0;
@@ -86,9 +90,9 @@ int run_simulate(const SimulateOptions& o) {
   }
   const design::ScenarioSpec& spec = design::find_scenario(d, o.scenario);
   std::vector<control::ControllerKind> kinds =
-      o.controller == "all" ? spec.controllers
-                            : std::vector<control::ControllerKind>{
-                                  control::controller_kind(o.controller)};
+      o.controller == "all"
+          ? spec.controllers
+          : std::vector<control::ControllerKind>{control::controller_kind(o.controller)};
   if (!o.output_dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(o.output_dir, ec);
@@ -104,9 +108,9 @@ int run_simulate(const SimulateOptions& o) {
         app::run_scenario(d, prepared, spec, k, [&](double t) { progress(t); });
     nlohmann::json j = report::scenario_run_json(run);
     if (!o.output_dir.empty()) {
-      const std::string path = (std::filesystem::path(o.output_dir) /
-                                (spec.name + "_" + control::to_string(k) + ".csv"))
-                                   .string();
+      const std::string path =
+          (std::filesystem::path(o.output_dir) / (spec.name + "_" + control::to_string(k) + ".csv"))
+              .string();
       report::write_file_atomically(path, report::run_csv(run.result));
       j["csv"] = path;
     }

@@ -2,6 +2,7 @@
 // `l1andi simulate DESIGN.json --scenario NAME [--controller KIND|all] [-o DIR]` (issue 4):
 // registered by main.cpp, implemented in simulate_command.cpp.
 #include <CLI/CLI.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@ struct SimulateOptions {
   std::string design, scenario, controller = "all", output_dir;
   std::vector<std::string> sets;
   bool list = false;
+  std::optional<long> campaign_run;
 };
 
 CLI::App* add_simulate_command(CLI::App& app, SimulateOptions& o);

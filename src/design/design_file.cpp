@@ -266,6 +266,7 @@ Design read_design(const std::string& path, const std::vector<Override>& overrid
     }
   }
   read_scenarios(doc, path, d);
+  read_campaign(doc, path, d);
   d.actuator_set = doc.at("actuators").at("set").get<std::string>();
   d.actuator_channels = doc.at("actuators").value("channels", nlohmann::json::object());
   try {

@@ -39,8 +39,8 @@ ScenarioSpec read_scenario(const Design& d, const std::string& name, const nlohm
   s.description = j.value("description", std::string());
   s.paper_figures = j.value("paper_figures", std::string());
   sim::SimConfig& c = s.config;
-  c.loop = j.at("loop").get<std::string>() == "attitude" ? sim::LoopKind::attitude
-                                                          : sim::LoopKind::rate;
+  c.loop =
+      j.at("loop").get<std::string>() == "attitude" ? sim::LoopKind::attitude : sim::LoopKind::rate;
   c.duration_s = j.at("duration_s").get<double>();
   c.controller_dt_s = d.controller_sample_time_s;
   c.plant_dt_s = j.value("plant_step_s", d.controller_sample_time_s);
@@ -94,8 +94,8 @@ ScenarioSpec read_scenario(const Design& d, const std::string& name, const nlohm
       const nlohmann::json& cj = cmds.at(i);
       const std::string cptr = ptr + "/commands/" + std::to_string(i);
       sim::CommandSegment seg;
-      seg.channel = channel_index(cj.at("channel").get<std::string>(), c.loop, file,
-                                  cptr + "/channel");
+      seg.channel =
+          channel_index(cj.at("channel").get<std::string>(), c.loop, file, cptr + "/channel");
       const std::string shape = cj.at("shape").get<std::string>();
       seg.shape = shape == "doublet" ? sim::CommandSegment::Shape::doublet
                   : shape == "ramp"  ? sim::CommandSegment::Shape::ramp
@@ -105,9 +105,9 @@ ScenarioSpec read_scenario(const Design& d, const std::string& name, const nlohm
       seg.duration_s = cj.value("duration_s", 1.0);
       seg.edge_s = cj.value("edge_s", 0.0);
       if (seg.start_s >= c.duration_s) {
-        throw InputError(file, cptr + "/start_s",
-                         "the command starts after the end of the run (" +
-                             std::to_string(c.duration_s) + " s)");
+        throw InputError(
+            file, cptr + "/start_s",
+            "the command starts after the end of the run (" + std::to_string(c.duration_s) + " s)");
       }
       if (!event) event = seg.start_s;
       c.commands.push_back(seg);
@@ -132,13 +132,14 @@ void read_scenarios(const nlohmann::json& doc, const std::string& file, Design& 
   if (!doc.contains("scenarios")) return;
   for (const auto& [name, j] : doc.at("scenarios").items()) {
     // Names become file names (DIR/<scenario>_<controller>.csv): lower case, digits, '_'.
-    const bool ok = !name.empty() && name[0] >= 'a' && name[0] <= 'z' &&
-                    name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") ==
-                        std::string::npos;
+    const bool ok =
+        !name.empty() && name[0] >= 'a' && name[0] <= 'z' &&
+        name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") == std::string::npos;
     if (!ok) {
       throw InputError(file, "/scenarios/" + escape_pointer_token(name),
                        "scenario names must start with a lower-case letter and contain only "
-                       "a-z, 0-9 and '_', got '" + name + "'");
+                       "a-z, 0-9 and '_', got '" +
+                           name + "'");
     }
     d.scenarios.push_back(read_scenario(d, name, j, file));
   }
@@ -151,8 +152,8 @@ const ScenarioSpec& find_scenario(const Design& d, const std::string& name) {
     known += (known.empty() ? "" : ", ") + s.name;
   }
   throw InputError(d.file, "/scenarios",
-                   "no scenario '" + name + "' (the design has: " +
-                       (known.empty() ? std::string("none") : known) + ")");
+                   "no scenario '" + name +
+                       "' (the design has: " + (known.empty() ? std::string("none") : known) + ")");
 }
 
 }  // namespace l1andi::design

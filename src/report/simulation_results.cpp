@@ -68,7 +68,7 @@ nlohmann::json scenario_json(const design::ScenarioSpec& s, const airframe::Actu
   for (const sim::CommandSegment& seg : c.commands) {
     const char* shape = seg.shape == sim::CommandSegment::Shape::doublet ? "doublet"
                         : seg.shape == sim::CommandSegment::Shape::ramp  ? "ramp"
-                                                                          : "step";
+                                                                         : "step";
     commands.push_back({{"channel", sim::channel_name(rate ? seg.channel : 3 + seg.channel)},
                         {"shape", shape},
                         {"start_s", seg.start_s},
@@ -76,21 +76,21 @@ nlohmann::json scenario_json(const design::ScenarioSpec& s, const airframe::Actu
                         {"duration_s", seg.duration_s},
                         {"edge_s", seg.edge_s}});
   }
-  nlohmann::json j = {{"name", s.name},
-                      {"description", s.description},
-                      {"paper_figures", s.paper_figures},
-                      {"loop", sim::to_string(c.loop)},
-                      {"duration_s", c.duration_s},
-                      {"controller_mode", sim::to_string(c.mode)},
-                      {"controller_sample_time_s", c.controller_dt_s},
-                      {"plant_step_s", c.plant_dt_s},
-                      {"throttle", sim::to_string(c.throttle)},
-                      {"actuators", c.ideal_actuators ? nlohmann::json("ideal")
-                                                      : actuators_json(set)},
-                      {"reference_system", c.reference_system},
-                      {"metrics_event_s", s.metrics_event_s},
-                      {"settling_band", s.settling_band},
-                      {"commands", commands}};
+  nlohmann::json j = {
+      {"name", s.name},
+      {"description", s.description},
+      {"paper_figures", s.paper_figures},
+      {"loop", sim::to_string(c.loop)},
+      {"duration_s", c.duration_s},
+      {"controller_mode", sim::to_string(c.mode)},
+      {"controller_sample_time_s", c.controller_dt_s},
+      {"plant_step_s", c.plant_dt_s},
+      {"throttle", sim::to_string(c.throttle)},
+      {"actuators", c.ideal_actuators ? nlohmann::json("ideal") : actuators_json(set)},
+      {"reference_system", c.reference_system},
+      {"metrics_event_s", s.metrics_event_s},
+      {"settling_band", s.settling_band},
+      {"commands", commands}};
   if (c.shift_time_s < 1e29) {
     j["cg_shift"] = {{"time_s", c.shift_time_s},
                      {"to_m", {c.cg_after_m(0), c.cg_after_m(1), c.cg_after_m(2)}},

@@ -65,7 +65,8 @@ Simulator::Simulator(const ClosedLoopSetup& setup, const SimConfig& c)
   }
   nc_ = static_cast<int>(setup.actuators.channels.size());
   engines_ = setup.model->engines();
-  if (nc_ != 3 + engines_) throw Error("sim", "the actuator set must have 3 surfaces + the engines");
+  if (nc_ != 3 + engines_)
+    throw Error("sim", "the actuator set must have 3 surfaces + the engines");
   if (c.reference_system && setup.rate.kind != control::ControllerKind::l1andi &&
       setup.rate.kind != control::ControllerKind::l1) {
     throw Error("sim", "the reference system is defined for the filtered controllers (l1andi, l1)");
@@ -130,8 +131,8 @@ Vec Simulator::plant_derivative(double t, const Vec& z, const Vec& cmd) const {
 
 control::RateInput Simulator::rate_input(const Vec& z, const Vec& cmd,
                                          const Vec3& omega_cmd) const {
-  const airframe::RateDynamics rd = airframe::nominal_rate_dynamics(
-      *setup_.model, setup_.nominal, z.head<12>(), controls(z, cmd));
+  const airframe::RateDynamics rd = airframe::nominal_rate_dynamics(*setup_.model, setup_.nominal,
+                                                                    z.head<12>(), controls(z, cmd));
   control::RateInput in;
   in.omega_rad_s = z.segment<3>(si::p);
   in.omega_cmd_rad_s = omega_cmd;
@@ -185,8 +186,7 @@ void Simulator::outer_sample(double t, Flight& f, bool measured) const {
     // f2 = (1/(m V_a)) S2 F', F' = F_aero + F_thrust + m g_b of the nominal model (64).
     const airframe::Controls u = controls(f.z, f.cmd);
     const airframe::AirData air = airframe::isa_troposphere(x(si::altitude));
-    const airframe::ForcesMoments fm =
-        setup_.model->forces_moments(x, u, air, Eigen::VectorXd(0));
+    const airframe::ForcesMoments fm = setup_.model->forces_moments(x, u, air, Eigen::VectorXd(0));
     const double m = setup_.nominal.mass_kg;
     const Vec3 F = fm.force_N + m * airframe::gravity_body(x(si::phi), x(si::theta),
                                                            setup_.model->gravity_m_s2());
@@ -240,7 +240,8 @@ void Simulator::sample(double t) {
     const control::RateInput rin = rate_input(r.z, r.cmd, r.omega_cmd);
     r.cmd.head<3>() = controller_.nominal_baseline(rin) + reference_->u_l1;
     // u̇_L1,ref = −K_D(u_L1,ref + δ(x_ref, t)): C(s)/λ with λ = 1 (NOTES §5).
-    reference_->u_l1 += T * (-setup_.rate.K_D * (reference_->u_l1 + disturbance(t, r.z, r.cmd, rin)));
+    reference_->u_l1 +=
+        T * (-setup_.rate.K_D * (reference_->u_l1 + disturbance(t, r.z, r.cmd, rin)));
   }
 }
 
@@ -275,8 +276,8 @@ void Simulator::advance(double t) {
     controller_state_ = w.tail(control::kRateStates);
     if (config_.ideal_actuators) {
       // The surfaces are the controller output at the end of the step.
-      main_.cmd.head<3>() = controller_.output(rate_input(main_.z, main_.cmd, main_.omega_cmd),
-                                               controller_state_);
+      main_.cmd.head<3>() =
+          controller_.output(rate_input(main_.z, main_.cmd, main_.omega_cmd), controller_state_);
     }
   } else {
     rk4(main_.z, [&](double ts, const Vec& z) { return plant_derivative(ts, z, main_.cmd); });

@@ -10,8 +10,8 @@ namespace l1andi::sim {
 namespace {
 
 namespace si = airframe::state_index;
-constexpr int kPlantStates[] = {si::u, si::v, si::w, si::p, si::q, si::r, si::phi, si::theta,
-                                si::altitude};
+constexpr int kPlantStates[] = {si::u, si::v,   si::w,     si::p,       si::q,
+                                si::r, si::phi, si::theta, si::altitude};
 
 // Which parts of the loop carry state in this configuration.
 struct Layout {

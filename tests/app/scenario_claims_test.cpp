@@ -80,7 +80,8 @@ TEST(ScenarioA, NdiKeepsASteadyRateErrorAfterTheShift) {
 // L1-ANDI returns below 5 % of NDI's steady error within 2 s of the shift and stays there.
 // Measured: last above 5 % at 12.88 s; max 0.0017 deg/s over 14-20 s (NDI: 0.788).
 TEST(ScenarioA, L1AndiReturnsBelowFivePercentOfNdiWithinTwoSeconds) {
-  const double ndi = rate_error(run("cg_shift_wings_level", ControllerKind::ndi).result, 16, 20).mean;
+  const double ndi =
+      rate_error(run("cg_shift_wings_level", ControllerKind::ndi).result, 16, 20).mean;
   const ScenarioRun& l1andi = run("cg_shift_wings_level", ControllerKind::l1andi);
   ASSERT_EQ(l1andi.result.status, sim::RunStatus::ok) << l1andi.result.reason;
   EXPECT_LT(rate_error(l1andi.result, 14.0, 20.0).max, 0.05 * ndi);
@@ -123,8 +124,9 @@ TEST(ScenarioB, WithoutDisturbanceL1AndiMatchesNdiWithSmallEstimates) {
   ASSERT_EQ(a.log.size(), b.log.size());
   double diff = 0.0, sigma = 0.0;
   for (std::size_t k = 0; k < a.log.size() && a.log[k].t_s < 12.0; ++k) {
-    diff = std::max(diff, (a.log[k].x.segment<3>(3) - b.log[k].x.segment<3>(3))
-                              .lpNorm<Eigen::Infinity>() * kDeg);
+    diff = std::max(
+        diff,
+        (a.log[k].x.segment<3>(3) - b.log[k].x.segment<3>(3)).lpNorm<Eigen::Infinity>() * kDeg);
     sigma = std::max(sigma, a.log[k].signals.sigma_hat.lpNorm<Eigen::Infinity>());
   }
   EXPECT_LT(diff, 0.05 * 3.0);
@@ -173,7 +175,8 @@ TEST(ScenarioD, AttitudeLoopOnL1AndiHoldsAlphaThroughTheShiftBetterThanNdi) {
   EXPECT_LT(l1andi.metrics.attitude[2].peak_abs_error_after_event, 0.2);
 }
 
-// ---- bounds ---------------------------------------------------------------------------------------
+// ---- bounds
+// ---------------------------------------------------------------------------------------
 
 // (35) on ‖x̂ − x‖∞ in every adaptive run that stayed in the envelope (status ok): the projection
 // keeps the estimates in the boxes and the true lumped disturbance (logged |δ| ≤ 0.10 rad in

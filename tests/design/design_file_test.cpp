@@ -129,6 +129,7 @@ TEST_F(DesignFile, OptionalKeysTakeTheDefaultsTheSchemaDocuments) {
   doc["flight_condition"].erase("trim_closing");
   doc["cg"].erase("shift_m");
   doc.erase("scenarios");  // their CG shifts default to /cg/shift_m (see ScenarioShiftNeedsATarget)
+  doc.erase("campaign");   // it names a scenario
   const Design d = read_design(write_design(doc));
   // The defaults stated in the schema's descriptions (docs/design-file.md).
   EXPECT_EQ(d.description, "");

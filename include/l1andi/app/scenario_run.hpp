@@ -48,10 +48,12 @@ struct ScenarioRun {
   double seconds = 0.0;                 ///< wall time of the run
 };
 
-/// Flies one scenario for one controller. `progress` (may be empty) gets the simulated time.
+/// Flies one scenario for one controller. `progress` (may be empty) gets the simulated time;
+/// `linearise` adds the closed-loop modes at trim (≈ 70 controller periods of work).
 /// A run that diverges or saturates is a result (its status), not an exception.
 ScenarioRun run_scenario(const design::Design& d, const PreparedDesign& p,
                          const design::ScenarioSpec& s, control::ControllerKind kind,
-                         const std::function<void(double)>& progress = {});
+                         const std::function<void(double)>& progress = {},
+                         bool linearise = true);
 
 }  // namespace l1andi::app

@@ -14,6 +14,7 @@
 #include "l1andi/airframe/actuators.hpp"
 #include "l1andi/airframe/rcam.hpp"
 #include "l1andi/airframe/trim.hpp"
+#include "l1andi/campaign/dispersion.hpp"
 #include "l1andi/control/outer_loop.hpp"
 #include "l1andi/control/rate_controller.hpp"
 #include "l1andi/core/types.hpp"
@@ -63,6 +64,7 @@ struct Design {
   std::string controller_rationale;
   sim::ThrottlePi throttle_pi;
   std::vector<ScenarioSpec> scenarios;  ///< in the (sorted) order of the file's keys
+  std::optional<campaign::CampaignSpec> campaign;
   nlohmann::json document;  ///< the validated document, overrides applied
 };
 
@@ -80,6 +82,8 @@ Design read_design(const std::string& path, const std::vector<Override>& overrid
 
 /// The /scenarios section and /controller/throttle (called by read_design after the controller).
 void read_scenarios(const nlohmann::json& doc, const std::string& file, Design& d);
+/// The /campaign section (called by read_design after the scenarios).
+void read_campaign(const nlohmann::json& doc, const std::string& file, Design& d);
 /// Throws InputError(file, "/scenarios", …) listing the known names when there is none such.
 const ScenarioSpec& find_scenario(const Design& d, const std::string& name);
 

@@ -1,0 +1,39 @@
+#pragma once
+// Counter-based random numbers for campaigns: every draw is a pure function of
+// (campaign seed, run index, purpose, draw index), so a run's case and noise are the same for any
+// number of threads, any sharding and any resume point.
+//
+// Generator: Philox4x32-10 (Salmon et al., "Parallel random numbers: as easy as 1, 2, 3",
+// SC 2011; Random123, Debian librandom123-dev), key = the 64-bit seed, counter = (draw index,
+// purpose, run low word, run high word). One call gives four 32-bit words.
+//   uniform: the top 53 bits of two words, u = (w0·2³² + w1) >> 11 · 2⁻⁵³ ∈ [0, 1);
+//   normal:  Box–Muller on two uniforms, z = √(−2 ln(1 − u₁)) cos(2π u₂) (1 − u₁ ∈ (0, 1], so the
+//            logarithm is finite); the sine branch is not used, so each normal costs one call.
+
+#include <cstdint>
+
+namespace l1andi::campaign {
+
+/// What a draw is for: each purpose has its own counter space, so adding a dispersion never
+/// changes another one's values.
+enum class Purpose : std::uint32_t { dispersion = 1, sensor_noise = 2 };
+
+/// U[0, 1) and N(0, 1) at one counter.
+double uniform_at(std::uint64_t seed, std::uint64_t run, std::uint32_t purpose,
+                  std::uint32_t index);
+double normal_at(std::uint64_t seed, std::uint64_t run, std::uint32_t purpose, std::uint32_t index);
+
+/// Sequential draws for one (seed, run, purpose): the index advances by one per draw.
+class Stream {
+ public:
+  Stream(std::uint64_t seed, std::uint64_t run, std::uint32_t purpose, std::uint32_t first = 0)
+      : seed_(seed), run_(run), purpose_(purpose), next_(first) {}
+  double uniform() { return uniform_at(seed_, run_, purpose_, next_++); }
+  double normal() { return normal_at(seed_, run_, purpose_, next_++); }
+
+ private:
+  std::uint64_t seed_, run_;
+  std::uint32_t purpose_, next_;
+};
+
+}  // namespace l1andi::campaign

@@ -1,0 +1,527 @@
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <numbers>
+#include <thread>
+
+#include "l1andi/app/scenario_run.hpp"
+#include "l1andi/campaign/campaign.hpp"
+#include "l1andi/campaign/statistics.hpp"
+#include "l1andi/core/error.hpp"
+#include "l1andi/core/version.hpp"
+#include "l1andi/design/json_input.hpp"
+#include "l1andi/report/json_results.hpp"
+#include "l1andi/report/simulation_results.hpp"
+
+namespace l1andi::campaign {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::optional<double> value_of(const Case& k, Parameter p) {
+  return k.value[static_cast<std::size_t>(p)];
+}
+
+std::string fnv1a64(const std::string& bytes) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char ch : bytes) {
+    h ^= ch;
+    h *= 1099511628211ull;
+  }
+  char out[17];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+  return out;
+}
+
+bool applies(const Requirement& r, control::ControllerKind k) {
+  return r.controllers.empty() ||
+         std::find(r.controllers.begin(), r.controllers.end(), k) != r.controllers.end();
+}
+
+// The metric's value in a run's metrics object (NaN when absent or null).
+double metric_value(const nlohmann::json& metrics, const std::string& pointer) {
+  const nlohmann::json::json_pointer ptr(pointer);
+  if (!metrics.contains(ptr)) return kNaN;
+  const nlohmann::json& v = metrics.at(ptr);
+  return v.is_number() ? v.get<double>() : kNaN;
+}
+
+// A run passes a requirement when it stayed in the envelope, the metric is defined and within
+// the limit. Diverged and untrimmed runs fail every requirement (conservative).
+bool passes(const Requirement& r, const std::string& status, double value) {
+  if (status == "diverged" || status == "trim_failed" || !std::isfinite(value)) return false;
+  return r.at_most ? value <= r.limit : value >= r.limit;
+}
+
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+// Leaves (numbers and nulls) of a metrics object with their JSON pointers, in key order.
+void flatten(const nlohmann::json& j, const std::string& prefix,
+             std::vector<std::pair<std::string, double>>& out) {
+  for (const auto& [key, v] : j.items()) {
+    const std::string p = prefix + "/" + design::escape_pointer_token(key);
+    if (v.is_object()) {
+      flatten(v, p, out);
+    } else if (v.is_number()) {
+      out.emplace_back(p, v.get<double>());
+    } else if (v.is_null()) {
+      out.emplace_back(p, kNaN);
+    }
+  }
+}
+
+struct Lines {
+  nlohmann::json header;
+  std::vector<std::string> runs;  // the run lines, in file order
+  std::uintmax_t good_bytes = 0;  // length of the file up to the last complete line
+};
+
+// Reads a runs.jsonl: header, then complete lines; a torn last line (no newline, or not JSON) is
+// dropped (`good_bytes` tells where it started).
+Lines read_lines(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw design::InputError(path, "", "cannot read the campaign log");
+  Lines out;
+  std::string line;
+  std::uintmax_t offset = 0;
+  bool first = true;
+  while (std::getline(in, line)) {
+    const bool complete = !in.eof();  // getline stopped at a '\n'
+    if (!complete) break;
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(line);
+    } catch (const nlohmann::json::exception&) {
+      break;  // torn or corrupt: everything from here is dropped
+    }
+    if (first) {
+      if (!j.contains("header")) {
+        throw design::InputError(path, "", "line 1 is not a campaign header");
+      }
+      out.header = j.at("header");
+      first = false;
+    } else {
+      out.runs.push_back(line);
+    }
+    offset += line.size() + 1;
+    out.good_bytes = offset;
+  }
+  if (first) throw design::InputError(path, "", "no campaign header (empty or torn file)");
+  return out;
+}
+
+}  // namespace
+
+std::vector<control::ControllerKind> campaign_controllers(const design::Design& d,
+                                                          const CampaignSpec& c) {
+  if (!c.controllers.empty()) return c.controllers;
+  return design::find_scenario(d, c.scenario).controllers;
+}
+
+CaseSetup apply_case(const design::Design& d, const CampaignSpec& c, const Case& k) {
+  CaseSetup cs{d, design::find_scenario(d, c.scenario)};
+  design::Design& dd = cs.design;
+  sim::SimConfig& sc = cs.scenario.config;
+  if (auto v = value_of(k, Parameter::mass_kg)) dd.mass_kg = *v;
+  if (auto v = value_of(k, Parameter::inertia_scale)) {
+    const auto model = design::make_airframe(dd);
+    dd.inertia_cg_kg_m2 = Mat3(*v * design::mass_properties(dd, *model).J_cg);
+  }
+  const Parameter offsets[] = {Parameter::cg_offset_x_m, Parameter::cg_offset_y_m,
+                               Parameter::cg_offset_z_m};
+  const Parameter shifts[] = {Parameter::cg_shift_x_m, Parameter::cg_shift_y_m,
+                              Parameter::cg_shift_z_m};
+  for (int a = 0; a < 3; ++a) {
+    if (auto v = value_of(k, offsets[a])) dd.cg.offset_m(a) = *v;
+    if (auto v = value_of(k, shifts[a])) sc.cg_after_m(a) = *v;
+  }
+  if (auto v = value_of(k, Parameter::shift_time_s)) {
+    // Metrics taken after the shift follow it (when the scenario took them from its shift time).
+    if (cs.scenario.metrics_event_s == sc.shift_time_s) cs.scenario.metrics_event_s = *v;
+    sc.shift_time_s = *v;
+  }
+  if (auto v = value_of(k, Parameter::shift_ramp_s)) sc.shift_ramp_s = std::max(0.0, *v);
+  if (auto v = value_of(k, Parameter::actuator_bandwidth_rad_s)) {
+    for (const char* name : {"aileron", "elevator", "rudder"}) {
+      dd.actuator_channels[name]["bandwidth_rad_s"] = *v;
+    }
+  }
+  if (auto v = value_of(k, Parameter::input_delay_s)) sc.input_delay_s = std::max(0.0, *v);
+  if (auto v = value_of(k, Parameter::rate_noise_sd_deg_s)) {
+    sc.rate_noise_sd_rad_s = std::max(0.0, *v) * kDegToRad;
+  }
+  if (auto v = value_of(k, Parameter::angle_noise_sd_deg)) {
+    sc.angle_noise_sd_rad = std::max(0.0, *v) * kDegToRad;
+  }
+  if (auto v = value_of(k, Parameter::command_scale)) {
+    for (sim::CommandSegment& seg : sc.commands) seg.amplitude *= *v;
+  }
+  return cs;
+}
+
+nlohmann::json fly_run(const design::Design& d, const CampaignSpec& c, long run) {
+  const Case k = draw_case(c.dispersions, c.seed, run);
+  nlohmann::json line = {{"run", run}};
+  nlohmann::json drawn = nlohmann::json::object();
+  for (int p = 0; p < kParameters; ++p) {
+    if (k.value[static_cast<std::size_t>(p)]) {
+      drawn[parameter_name(static_cast<Parameter>(p))] = *k.value[static_cast<std::size_t>(p)];
+    }
+  }
+  line["case"] = drawn;
+  CaseSetup cs = apply_case(d, c, k);
+  const std::uint64_t seed = c.seed;
+  cs.scenario.config.standard_normal = [seed, run](long sample, int channel) {
+    return normal_at(seed, static_cast<std::uint64_t>(run),
+                     static_cast<std::uint32_t>(Purpose::sensor_noise),
+                     static_cast<std::uint32_t>(sample * 8 + channel));
+  };
+  const std::vector<control::ControllerKind> kinds = campaign_controllers(d, c);
+  nlohmann::json results = nlohmann::json::array();
+  app::PreparedDesign p;
+  try {
+    p = app::prepare(cs.design);
+  } catch (const design::InputError& e) {
+    line["trim"] = "failed";
+    for (control::ControllerKind kind : kinds) {
+      results.push_back({{"controller", control::to_string(kind)},
+                         {"status", "trim_failed"},
+                         {"reason", e.message()}});
+    }
+    line["results"] = results;
+    return line;
+  }
+  line["trim"] = airframe::to_string(p.trim.status);
+  // The controller keeps the design's nominal mass and inertia (Δr = 0), not the case's.
+  p.nominal = design::mass_properties(d, *p.model);
+  p.nominal.cg_offset_m.setZero();
+  for (control::ControllerKind kind : kinds) {
+    const app::ScenarioRun r = app::run_scenario(cs.design, p, cs.scenario, kind, {}, false);
+    nlohmann::json metrics = report::scenario_run_json(r).at("metrics");
+    metrics["prediction_error_over_bound35"] =
+        r.bound35_deg_s ? number(r.metrics.max_prediction_error_deg_s / *r.bound35_deg_s)
+                        : nlohmann::json();
+    const std::string status = sim::to_string(r.result.status);
+    nlohmann::json verdicts = nlohmann::json::object();
+    for (const Requirement& q : c.requirements) {
+      if (applies(q, kind)) verdicts[q.id] = passes(q, status, metric_value(metrics, q.metric));
+    }
+    results.push_back({{"controller", control::to_string(kind)},
+                       {"status", status},
+                       {"reason", r.result.reason},
+                       {"metrics", metrics},
+                       {"requirements", verdicts}});
+  }
+  line["results"] = results;
+  return line;
+}
+
+nlohmann::json campaign_header(const design::Design& d, const CampaignSpec& c) {
+  nlohmann::json kinds = nlohmann::json::array();
+  for (control::ControllerKind k : campaign_controllers(d, c)) kinds.push_back(to_string(k));
+  return {{"tool", std::string("l1andi ") + kVersion},
+          {"design_fnv1a64", fnv1a64(d.document.dump())},
+          {"seed", c.seed},
+          {"runs", c.runs},
+          {"scenario", c.scenario},
+          {"controllers", kinds}};
+}
+
+nlohmann::json dispersion_table(const design::Design& d, const CampaignSpec& c) {
+  const design::ScenarioSpec& s = design::find_scenario(d, c.scenario);
+  const auto model = design::make_airframe(d);
+  const airframe::ActuatorSet act = design::actuator_set(d, model->engines());
+  const double nominal[kParameters] = {s.config.cg_after_m(0),
+                                       s.config.cg_after_m(1),
+                                       s.config.cg_after_m(2),
+                                       d.cg.offset_m(0),
+                                       d.cg.offset_m(1),
+                                       d.cg.offset_m(2),
+                                       s.config.shift_time_s < 1e29 ? s.config.shift_time_s : kNaN,
+                                       s.config.shift_ramp_s,
+                                       d.mass_kg,
+                                       1.0,
+                                       act.channels.at(0).bandwidth_rad_s,
+                                       s.config.input_delay_s,
+                                       s.config.rate_noise_sd_rad_s / kDegToRad,
+                                       s.config.angle_noise_sd_rad / kDegToRad,
+                                       1.0};
+  nlohmann::json table = nlohmann::json::array();
+  for (int k = 0; k < kParameters; ++k) {
+    const auto& dist = c.dispersions.of[static_cast<std::size_t>(k)];
+    table.push_back({{"parameter", parameter_name(static_cast<Parameter>(k))},
+                     {"unit", parameter_unit(static_cast<Parameter>(k))},
+                     {"nominal", number(nominal[k])},
+                     {"distribution", dist ? dist->describe() : std::string("nominal")},
+                     {"source", dist ? dist->source : std::string("the design")}});
+  }
+  return table;
+}
+
+nlohmann::json summarise(const std::string& runs_jsonl, const design::Design& d,
+                         const CampaignSpec& c) {
+  const Lines lines = read_lines(runs_jsonl);
+  const std::vector<control::ControllerKind> kinds = campaign_controllers(d, c);
+  struct PerController {
+    std::map<std::string, long> status;
+    std::vector<std::string> order;  // metric paths in first-seen order
+    std::map<std::string, std::vector<double>> values;
+  };
+  std::map<std::string, PerController> per;
+  struct ReqAcc {
+    long runs = 0, passes = 0;
+    std::vector<std::pair<double, long>> worst;  // (badness, run)
+  };
+  std::map<std::pair<std::string, std::string>, ReqAcc> reqs;  // (id, controller)
+  long previous = -1, count = 0;
+  for (const std::string& text : lines.runs) {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    const long run = j.at("run").get<long>();
+    if (run <= previous) {
+      throw design::InputError(runs_jsonl, "",
+                               "runs are not in increasing order at run " + std::to_string(run));
+    }
+    previous = run;
+    ++count;
+    for (const nlohmann::json& r : j.at("results")) {
+      const std::string ctl = r.at("controller").get<std::string>();
+      const std::string status = r.at("status").get<std::string>();
+      PerController& pc = per[ctl];
+      ++pc.status[status];
+      std::vector<std::pair<std::string, double>> leaves;
+      if (r.contains("metrics")) flatten(r.at("metrics"), "", leaves);
+      for (const auto& [path, v] : leaves) {
+        auto [it, inserted] = pc.values.try_emplace(path);
+        if (inserted) pc.order.push_back(path);
+        it->second.push_back(v);
+      }
+      for (const Requirement& q : c.requirements) {
+        if (!applies(q, control::controller_kind(ctl))) continue;
+        ReqAcc& acc = reqs[{q.id, ctl}];
+        ++acc.runs;
+        const bool ok = r.contains("requirements") && r.at("requirements").value(q.id, false);
+        if (ok) ++acc.passes;
+        const double v = r.contains("metrics") ? metric_value(r.at("metrics"), q.metric) : kNaN;
+        // Badness: failures to fly first, then the metric's distance past the limit's side.
+        const double bad = (status == "diverged" || status == "trim_failed" || !std::isfinite(v))
+                               ? std::numeric_limits<double>::infinity()
+                               : (q.at_most ? v : -v);
+        acc.worst.emplace_back(bad, run);
+      }
+    }
+  }
+
+  nlohmann::json per_controller = nlohmann::json::object();
+  for (control::ControllerKind k : kinds) {
+    const std::string ctl = to_string(k);
+    PerController& pc = per[ctl];
+    nlohmann::json status = nlohmann::json::object();
+    for (const char* s : {"ok", "saturated", "diverged", "trim_failed"}) {
+      status[s] = pc.status.count(s) ? pc.status.at(s) : 0;
+    }
+    nlohmann::json metrics = nlohmann::json::object();
+    for (const std::string& path : pc.order) {
+      const SampleStatistics st = compute_statistics(pc.values.at(path));
+      metrics[path] = {{"count", st.count},
+                       {"undefined", st.undefined},
+                       {"mean", number(st.mean)},
+                       {"sd", number(st.sd)},
+                       {"min", number(st.min)},
+                       {"max", number(st.max)},
+                       {"p50", number(st.p50)},
+                       {"p95", number(st.p95)},
+                       {"p99", number(st.p99)},
+                       {"p95_upper_bound_95", number(st.p95_upper_bound)},
+                       {"p99_upper_bound_95", number(st.p99_upper_bound)}};
+    }
+    per_controller[ctl] = {{"status_counts", status}, {"metrics", metrics}};
+  }
+
+  nlohmann::json requirements = nlohmann::json::array();
+  for (const Requirement& q : c.requirements) {
+    for (control::ControllerKind k : kinds) {
+      if (!applies(q, k)) continue;
+      ReqAcc& acc = reqs[{q.id, to_string(k)}];
+      const RequirementVerdict v =
+          requirement_verdict(acc.runs, acc.passes, q.probability, q.confidence);
+      std::stable_sort(acc.worst.begin(), acc.worst.end(), [](const auto& a, const auto& b) {
+        return a.first > b.first || (a.first == b.first && a.second < b.second);
+      });
+      nlohmann::json worst = nlohmann::json::array();
+      for (std::size_t i = 0; i < acc.worst.size() && static_cast<int>(i) < c.worst_runs; ++i) {
+        const double b = acc.worst[i].first;
+        worst.push_back({{"run", acc.worst[i].second},
+                         {"value", std::isinf(b) ? nlohmann::json() : number(q.at_most ? b : -b)}});
+      }
+      requirements.push_back({{"id", q.id},
+                              {"text", q.text},
+                              {"controller", to_string(k)},
+                              {"metric", q.metric},
+                              {q.at_most ? "max" : "min", q.limit},
+                              {"runs", v.runs},
+                              {"pass_count", v.passes},
+                              {"point_estimate", number(v.point_estimate)},
+                              {"lower_bound", number(v.lower_bound)},
+                              {"upper_bound", number(v.upper_bound)},
+                              {"probability", q.probability},
+                              {"confidence", q.confidence},
+                              {"success_run_n", v.success_run_n},
+                              {"verdict", v.verdict},
+                              {"worst_runs", worst}});
+    }
+  }
+  return {{"runs", count},
+          {"seed", c.seed},
+          {"scenario", c.scenario},
+          {"design_fnv1a64", campaign_header(d, c).at("design_fnv1a64")},
+          {"dispersions", dispersion_table(d, c)},
+          {"per_controller", per_controller},
+          {"requirements", requirements}};
+}
+
+nlohmann::json run_campaign(const design::Design& d, const CampaignSpec& c,
+                            const CampaignOptions& o) {
+  if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count) {
+    throw design::InputError("--shard", "", "expected K/N with 0 <= K < N");
+  }
+  std::error_code ec;
+  fs::create_directories(o.out_dir, ec);
+  if (ec) throw Error("output", "cannot create the folder '" + o.out_dir + "': " + ec.message());
+  const std::string path = (fs::path(o.out_dir) / "runs.jsonl").string();
+  nlohmann::json header = campaign_header(d, c);
+  header["shard"] = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
+  std::vector<long> indices;
+  for (long i = o.shard_index; i < c.runs; i += o.shard_count) indices.push_back(i);
+
+  std::size_t done = 0;
+  if (fs::exists(path)) {
+    if (!o.resume) {
+      throw design::InputError(path, "", "a campaign log exists: use --resume, or another -o");
+    }
+    const Lines lines = read_lines(path);
+    if (lines.header != header) {
+      throw design::InputError(
+          path, "", "the log's header does not match this campaign: " + lines.header.dump());
+    }
+    for (const std::string& text : lines.runs) {
+      const long run = nlohmann::json::parse(text).at("run").get<long>();
+      if (done >= indices.size() || run != indices[done]) {
+        throw design::InputError(path, "", "unexpected run " + std::to_string(run));
+      }
+      ++done;
+    }
+    fs::resize_file(path, lines.good_bytes);  // drop a torn last line
+  } else {
+    std::ofstream(path, std::ios::binary) << nlohmann::json{{"header", header}}.dump() << "\n";
+  }
+  std::ofstream out(path, std::ios::binary | std::ios::app);
+  if (!out) throw Error("output", "cannot append to " + path);
+
+  // Workers fly runs in any order; this thread writes them in run order.
+  const std::vector<long> todo(indices.begin() + static_cast<std::ptrdiff_t>(done), indices.end());
+  const int threads = std::max(
+      1, std::min<int>(
+             o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency()),
+             static_cast<int>(std::max<std::size_t>(todo.size(), 1))));
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
+  std::mutex mutex;
+  std::condition_variable ready;
+  std::map<std::size_t, std::pair<std::string, bool>> finished;  // line, failed
+  std::exception_ptr error;
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) {
+    pool.emplace_back([&] {
+      for (std::size_t i; !stop && (i = next++) < todo.size();) {
+        try {
+          const nlohmann::json line = fly_run(d, c, todo[i]);
+          bool failed = line.at("trim") == "failed";
+          for (const nlohmann::json& r : line.at("results"))
+            failed = failed || r.at("status") != "ok";
+          std::lock_guard<std::mutex> lock(mutex);
+          finished[i] = {line.dump(), failed};
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(mutex);
+          if (!error) error = std::current_exception();
+          stop = true;
+        }
+        ready.notify_all();
+      }
+    });
+  }
+  const auto start = std::chrono::steady_clock::now();
+  Progress progress;
+  progress.total = static_cast<long>(indices.size());
+  progress.done = static_cast<long>(done);
+  for (std::size_t i = 0; i < todo.size(); ++i) {
+    std::pair<std::string, bool> item;
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      ready.wait(lock, [&] { return finished.count(i) > 0 || error; });
+      if (error && !finished.count(i)) break;
+      item = std::move(finished.at(i));
+      finished.erase(i);
+    }
+    out << item.first << "\n";
+    out.flush();
+    ++progress.done;
+    if (item.second) ++progress.failures;
+    progress.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (o.progress) o.progress(progress);
+  }
+  stop = true;
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  out.close();
+
+  const nlohmann::json summary = summarise(path, d, c);
+  report::write_file_atomically((fs::path(o.out_dir) / "summary.json").string(),
+                                summary.dump(2) + "\n");
+  return summary;
+}
+
+nlohmann::json merge_campaigns(const std::vector<std::string>& dirs, const std::string& out_dir,
+                               const design::Design& d, const CampaignSpec& c) {
+  nlohmann::json header = campaign_header(d, c);
+  std::map<long, std::string> runs;
+  for (const std::string& dir : dirs) {
+    const std::string path = (fs::path(dir) / "runs.jsonl").string();
+    Lines lines = read_lines(path);
+    nlohmann::json h = lines.header;
+    h.erase("shard");
+    if (h != header) {
+      throw design::InputError(path, "", "a shard of another campaign: " + lines.header.dump());
+    }
+    for (std::string& text : lines.runs) {
+      const long run = nlohmann::json::parse(text).at("run").get<long>();
+      if (!runs.emplace(run, std::move(text)).second) {
+        throw design::InputError(path, "", "run " + std::to_string(run) + " is in two shards");
+      }
+    }
+  }
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw Error("output", "cannot create the folder '" + out_dir + "': " + ec.message());
+  header["shard"] = "merged";
+  std::string text = nlohmann::json{{"header", header}}.dump() + "\n";
+  for (const auto& [run, line] : runs) text += line + "\n";
+  const std::string path = (fs::path(out_dir) / "runs.jsonl").string();
+  report::write_file_atomically(path, text);
+  const nlohmann::json summary = summarise(path, d, c);
+  report::write_file_atomically((fs::path(out_dir) / "summary.json").string(),
+                                summary.dump(2) + "\n");
+  return summary;
+}
+
+}  // namespace l1andi::campaign

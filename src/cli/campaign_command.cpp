@@ -1,0 +1,165 @@
+#include "campaign_command.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+
+#include "l1andi/campaign/campaign.hpp"
+#include "l1andi/design/design_file.hpp"
+#include "l1andi/design/json_input.hpp"
+
+namespace l1andi::cli {
+namespace {
+
+design::Design load(const std::string& path, const std::vector<std::string>& sets) {
+  std::vector<design::Override> overrides;
+  for (const std::string& s : sets) overrides.push_back(design::parse_override(s));
+  design::Design d = design::read_design(path, overrides);
+  if (!d.campaign)
+    throw design::InputError(path, "/campaign", "the design has no campaign section");
+  return d;
+}
+
+campaign::CampaignSpec spec_of(const design::Design& d, const CampaignOptionsCli& o) {
+  campaign::CampaignSpec c = *d.campaign;
+  if (o.runs) {
+    if (*o.runs < 1) throw design::InputError("--runs", "", "expected a number of runs >= 1");
+    c.runs = *o.runs;
+  }
+  if (o.seed) c.seed = *o.seed;
+  if (!o.controllers.empty()) {
+    c.controllers.clear();
+    for (const std::string& k : o.controllers) {
+      if (k == "all") {
+        c.controllers.clear();
+        break;
+      }
+      c.controllers.push_back(control::controller_kind(k));
+    }
+  }
+  return c;
+}
+
+// "K/N", or SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT when no --shard is given.
+void parse_shard(const std::string& text, int& k, int& n) {
+  std::string s = text;
+  if (s.empty()) {
+    const char* id = std::getenv("SLURM_ARRAY_TASK_ID");
+    const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
+    if (id == nullptr || count == nullptr) return;
+    s = std::string(id) + "/" + count;
+  }
+  const std::size_t slash = s.find('/');
+  try {
+    std::size_t a = 0, b = 0;
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    k = std::stoi(s.substr(0, slash), &a);
+    n = std::stoi(s.substr(slash + 1), &b);
+    if (a != slash || b != s.size() - slash - 1) throw std::invalid_argument("trailing");
+  } catch (const std::exception&) {
+    throw design::InputError("--shard", "", "expected K/N (0 <= K < N), got '" + s + "'");
+  }
+  if (n < 1 || k < 0 || k >= n) {
+    throw design::InputError("--shard", "", "expected K/N with 0 <= K < N, got '" + s + "'");
+  }
+}
+
+}  // namespace
+
+CLI::App* add_campaign_command(CLI::App& app, CampaignOptionsCli& o) {
+  CLI::App* cmd = app.add_subcommand(
+      "campaign",
+      "Monte Carlo campaign of the design's /campaign section: draws each case (Philox, by seed "
+      "and run index), trims, flies the scenario with each controller, judges the requirements; "
+      "writes DIR/runs.jsonl (one line per run) and DIR/summary.json, prints the summary.");
+  cmd->add_option("DESIGN", o.design, "design file with a /campaign section")->required();
+  cmd->add_option("-o,--output", o.output_dir, "campaign folder")->required();
+  cmd->add_option("--runs", o.runs, "number of cases N (overrides /campaign/runs)");
+  cmd->add_option("--seed", o.seed, "campaign seed (overrides /campaign/seed)");
+  cmd->add_option("--threads", o.threads, "worker threads (default: all cores)");
+  cmd->add_option("--shard", o.shard,
+                  "run the K-th of N disjoint slices (runs i with i mod N = K); default from "
+                  "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT when set");
+  cmd->add_flag("--resume", o.resume, "continue an interrupted campaign in the same folder");
+  // One value per occurrence, so that a repeated option never swallows positional arguments.
+  cmd->add_option("--controller", o.controllers, "controllers to fly (repeatable; default all)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->allow_extra_args(false)
+      ->check(CLI::IsMember({"l1andi", "ndi", "andi", "l1", "mrac", "all"}));
+  cmd->add_option("--set", o.sets, "override any design value: /json/pointer=VALUE; repeatable")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->allow_extra_args(false);
+  return cmd;
+}
+
+CLI::App* add_merge_command(CLI::App& app, CampaignOptionsCli& o) {
+  CLI::App* cmd = app.add_subcommand(
+      "merge",
+      "Combine the shard folders of one campaign into one (runs.jsonl + summary.json), "
+      "the same result as an unsharded campaign; prints the summary.");
+  cmd->add_option("DESIGN", o.design, "the campaign's design file")->required();
+  cmd->add_option("DIRS", o.merge_dirs, "shard folders")->required();
+  cmd->add_option("-o,--output", o.output_dir, "merged folder")->required();
+  cmd->add_option("--runs", o.runs, "as given to the shards");
+  cmd->add_option("--seed", o.seed, "as given to the shards");
+  cmd->add_option("--controller", o.controllers, "as given to the shards")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->allow_extra_args(false)
+      ->check(CLI::IsMember({"l1andi", "ndi", "andi", "l1", "mrac", "all"}));
+  cmd->add_option("--set", o.sets, "as given to the shards")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->allow_extra_args(false);
+  return cmd;
+}
+
+int run_campaign_cli(const CampaignOptionsCli& o) {
+  const design::Design d = load(o.design, o.sets);
+  const campaign::CampaignSpec c = spec_of(d, o);
+  campaign::CampaignOptions opt;
+  opt.out_dir = o.output_dir;
+  opt.threads = o.threads;
+  opt.resume = o.resume;
+  parse_shard(o.shard, opt.shard_index, opt.shard_count);
+  const bool tty = isatty(fileno(stderr)) != 0;
+  bool shown = false;
+  if (tty) {
+    opt.progress = [&shown](const campaign::Progress& p) {
+      const double rate = p.seconds > 0 ? p.done / p.seconds : 0.0;
+      const double eta = rate > 0 ? (p.total - p.done) / rate : 0.0;
+      std::fprintf(stderr, "\rcampaign: %ld/%ld runs, %.1f runs/s, ETA %.0f s, failures %ld   ",
+                   p.done, p.total, rate, eta, p.failures);
+      std::fflush(stderr);
+      shown = true;
+    };
+  }
+  const nlohmann::json summary = campaign::run_campaign(d, c, opt);
+  if (shown) std::fprintf(stderr, "\n");
+  std::cout << summary.dump(2) << "\n";
+  return 0;
+}
+
+int run_merge_cli(const CampaignOptionsCli& o) {
+  const design::Design d = load(o.design, o.sets);
+  std::cout << campaign::merge_campaigns(o.merge_dirs, o.output_dir, d, spec_of(d, o)).dump(2)
+            << "\n";
+  return 0;
+}
+
+int replay_campaign_run(const std::string& design, const std::vector<std::string>& sets, long run) {
+  const design::Design d = load(design, sets);
+  if (run < 0 || run >= d.campaign->runs) {
+    throw design::InputError(
+        design, "/campaign/runs",
+        "run " + std::to_string(run) + " is outside 0 ... " + std::to_string(d.campaign->runs - 1));
+  }
+  std::cout << campaign::fly_run(d, *d.campaign, run).dump() << "\n";
+  return 0;
+}
+
+}  // namespace l1andi::cli

@@ -1,0 +1,27 @@
+#pragma once
+// `l1andi campaign DESIGN.json [--runs N] [--seed S] [--threads T] [--shard K/N] [--resume]
+// [--controller …] -o DIR` and `l1andi merge DESIGN.json DIR... -o OUT` (issue 6).
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace l1andi::cli {
+
+struct CampaignOptionsCli {
+  std::string design, output_dir, shard;
+  std::vector<std::string> sets, controllers, merge_dirs;
+  std::optional<long> runs;
+  std::optional<unsigned long long> seed;
+  int threads = 0;
+  bool resume = false;
+};
+
+CLI::App* add_campaign_command(CLI::App& app, CampaignOptionsCli& o);
+CLI::App* add_merge_command(CLI::App& app, CampaignOptionsCli& o);
+int run_campaign_cli(const CampaignOptionsCli& o);
+int run_merge_cli(const CampaignOptionsCli& o);
+/// `simulate --campaign-run K`: the JSON line of run K, exactly as in runs.jsonl.
+int replay_campaign_run(const std::string& design, const std::vector<std::string>& sets, long run);
+
+}  // namespace l1andi::cli

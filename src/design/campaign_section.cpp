@@ -1,0 +1,126 @@
+// The /campaign section of a design file (schema: properties.campaign, definitions.distribution
+// and .requirement) → campaign::CampaignSpec. The schema checked types and ranges; here the
+// checks it cannot express, each naming the JSON pointer: exactly one kind per distribution,
+// ordered bounds, one of max/min per requirement, a scenario that exists.
+#include <cmath>
+
+#include "l1andi/design/design_file.hpp"
+#include "l1andi/design/json_input.hpp"
+
+namespace l1andi::design {
+namespace {
+
+campaign::Distribution read_distribution(const nlohmann::json& j, const std::string& file,
+                                         const std::string& ptr) {
+  campaign::Distribution d;
+  int kinds = 0;
+  using Kind = campaign::Distribution::Kind;
+  if (j.contains("constant")) {
+    d.kind = Kind::constant;
+    d.value = j.at("constant").get<double>();
+    ++kinds;
+  }
+  if (j.contains("uniform")) {
+    d.kind = Kind::uniform;
+    d.min = j.at("uniform").at("min").get<double>();
+    d.max = j.at("uniform").at("max").get<double>();
+    if (!(d.min <= d.max)) throw InputError(file, ptr + "/uniform/max", "max must be >= min");
+    ++kinds;
+  }
+  if (j.contains("normal")) {
+    const nlohmann::json& n = j.at("normal");
+    d.kind = Kind::normal;
+    d.mean = n.at("mean").get<double>();
+    d.sd = n.at("sd").get<double>();
+    if (n.contains("min") != n.contains("max")) {
+      throw InputError(file, ptr + "/normal", "a truncation needs both min and max");
+    }
+    if (n.contains("min")) {
+      d.truncated = true;
+      d.min = n.at("min").get<double>();
+      d.max = n.at("max").get<double>();
+      if (!(d.min < d.max)) throw InputError(file, ptr + "/normal/max", "max must be > min");
+      // Rejection needs a reasonable acceptance: the window must not lie far in a tail.
+      const double lo = (d.min - d.mean) / d.sd, hi = (d.max - d.mean) / d.sd;
+      const double accept =
+          0.5 * (std::erfc(-hi / std::sqrt(2.0)) - std::erfc(-lo / std::sqrt(2.0)));
+      if (!(accept > 1e-3)) {
+        throw InputError(file, ptr + "/normal",
+                         "the truncation window keeps less than 0.1 % of the distribution");
+      }
+    }
+    ++kinds;
+  }
+  if (j.contains("choice")) {
+    d.kind = Kind::choice;
+    d.choices = j.at("choice").get<std::vector<double>>();
+    ++kinds;
+  }
+  if (kinds != 1) {
+    throw InputError(file, ptr, "give exactly one of constant, uniform, normal, choice");
+  }
+  d.source = j.value("source", std::string());
+  return d;
+}
+
+std::vector<control::ControllerKind> kinds_of(const nlohmann::json& j) {
+  std::vector<control::ControllerKind> out;
+  for (const nlohmann::json& k : j) out.push_back(control::controller_kind(k.get<std::string>()));
+  return out;
+}
+
+}  // namespace
+
+void read_campaign(const nlohmann::json& doc, const std::string& file, Design& d) {
+  if (!doc.contains("campaign")) return;
+  const nlohmann::json& j = doc.at("campaign");
+  campaign::CampaignSpec c;
+  c.scenario = j.at("scenario").get<std::string>();
+  bool found = false;
+  for (const ScenarioSpec& s : d.scenarios) found = found || s.name == c.scenario;
+  if (!found) {
+    throw InputError(file, "/campaign/scenario", "no scenario '" + c.scenario + "' in /scenarios");
+  }
+  if (j.contains("controllers")) c.controllers = kinds_of(j.at("controllers"));
+  c.runs = j.value("runs", c.runs);
+  c.seed = j.value("seed", c.seed);
+  if (c.seed > (std::uint64_t{1} << 53)) {
+    throw InputError(file, "/campaign/seed", "the seed must be at most 2^53 (exact in JSON)");
+  }
+  c.worst_runs = j.value("worst_runs", c.worst_runs);
+  if (j.contains("dispersions")) {
+    const nlohmann::json& ds = j.at("dispersions");
+    for (int k = 0; k < campaign::kParameters; ++k) {
+      const char* name = campaign::parameter_name(static_cast<campaign::Parameter>(k));
+      if (!ds.contains(name)) continue;
+      c.dispersions.of[static_cast<std::size_t>(k)] =
+          read_distribution(ds.at(name), file, std::string("/campaign/dispersions/") + name);
+    }
+  }
+  if (j.contains("requirements")) {
+    const nlohmann::json& rs = j.at("requirements");
+    for (std::size_t i = 0; i < rs.size(); ++i) {
+      const nlohmann::json& r = rs.at(i);
+      const std::string ptr = "/campaign/requirements/" + std::to_string(i);
+      campaign::Requirement q;
+      q.id = r.at("id").get<std::string>();
+      q.text = r.value("text", std::string());
+      q.metric = r.at("metric").get<std::string>();
+      if (r.contains("max") == r.contains("min")) {
+        throw InputError(file, ptr, "give exactly one of max and min");
+      }
+      q.at_most = r.contains("max");
+      q.limit = r.at(q.at_most ? "max" : "min").get<double>();
+      q.probability = r.at("probability").get<double>();
+      q.confidence = r.at("confidence").get<double>();
+      if (r.contains("controllers")) q.controllers = kinds_of(r.at("controllers"));
+      for (const campaign::Requirement& other : c.requirements) {
+        if (other.id == q.id) throw InputError(file, ptr + "/id", "duplicate requirement id");
+      }
+      c.requirements.push_back(q);
+    }
+  }
+  d.campaign = c;
+}
+
+}  // namespace l1andi::design

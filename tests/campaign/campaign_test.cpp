@@ -1,0 +1,259 @@
+// Monte Carlo campaigns: the dispersion sampler against the declared distributions, and the
+// runner's determinism contract (threads, shards + merge, resume, replay), on a short version of
+// the shipped campaign (scenario (a) cut to 3 s with the shift at 1 … 2 s, two controllers).
+#include "l1andi/campaign/campaign.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+
+#include "l1andi/design/json_input.hpp"
+#include "support/temp_dir.hpp"
+
+namespace l1andi::campaign {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// ---- the sampler ------------------------------------------------------------------------------
+
+// N draws of a distribution through the campaign's streams (run index = draw).
+std::vector<double> draws(const Distribution& d, int n, std::uint64_t seed = 7) {
+  Dispersions ds;
+  ds.of[static_cast<std::size_t>(Parameter::mass_kg)] = d;
+  std::vector<double> v;
+  for (int i = 0; i < n; ++i) v.push_back(*draw_case(ds, seed, i).value[8]);
+  return v;
+}
+double mean_of(const std::vector<double>& v) {
+  return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+}
+double sd_of(const std::vector<double>& v) {
+  const double m = mean_of(v);
+  double s = 0.0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / static_cast<double>(v.size() - 1));
+}
+
+constexpr int kN = 20000;
+// Moments within 4 standard errors (a false alarm once in ~16 000 per check): the mean's standard
+// error is σ/√N; the standard deviation's is ≈ σ/√(2N) for near-normal data, ≈ σ·√(0.8/(4N))
+// ... we use the conservative σ·√(1/N) for it as well.
+TEST(Dispersion, UniformHasTheDeclaredMeanAndVariance) {
+  Distribution d;
+  d.kind = Distribution::Kind::uniform;
+  d.min = 2.0;
+  d.max = 5.0;
+  const std::vector<double> v = draws(d, kN);
+  const double sd = 3.0 / std::sqrt(12.0);
+  EXPECT_NEAR(mean_of(v), 3.5, 4.0 * sd / std::sqrt(kN));
+  EXPECT_NEAR(sd_of(v), sd, 4.0 * sd / std::sqrt(kN));
+  for (double x : v) ASSERT_TRUE(x >= 2.0 && x < 5.0) << x;
+}
+
+TEST(Dispersion, NormalHasTheDeclaredMeanAndSd) {
+  Distribution d;
+  d.kind = Distribution::Kind::normal;
+  d.mean = -1.0;
+  d.sd = 0.5;
+  const std::vector<double> v = draws(d, kN);
+  EXPECT_NEAR(mean_of(v), -1.0, 4.0 * 0.5 / std::sqrt(kN));
+  EXPECT_NEAR(sd_of(v), 0.5, 4.0 * 0.5 / std::sqrt(kN));
+  // Tail mass beyond 2σ: 4.55 % (binomial standard error √(p(1−p)/N)).
+  const double tail =
+      std::count_if(v.begin(), v.end(), [](double x) { return std::abs(x + 1.0) > 1.0; }) /
+      static_cast<double>(kN);
+  EXPECT_NEAR(tail, 0.0455003, 4.0 * std::sqrt(0.0455 * 0.9545 / kN));
+}
+
+// Truncated symmetric about the mean to ±1σ: mean unchanged, variance σ²(1 − 2φ(1)/(2Φ(1) − 1))
+// = 0.2912 σ² (standard truncated-normal formula), all draws inside.
+TEST(Dispersion, TruncatedNormalStaysInsideWithTheTruncatedMoments) {
+  Distribution d;
+  d.kind = Distribution::Kind::normal;
+  d.mean = 10.0;
+  d.sd = 2.0;
+  d.truncated = true;
+  d.min = 8.0;
+  d.max = 12.0;
+  const std::vector<double> v = draws(d, kN);
+  for (double x : v) ASSERT_TRUE(x >= 8.0 && x <= 12.0) << x;
+  const double phi1 = std::exp(-0.5) / std::sqrt(2.0 * 3.14159265358979323846);
+  const double Phi1 = 0.5 * std::erfc(-1.0 / std::sqrt(2.0));
+  const double sd = 2.0 * std::sqrt(1.0 - 2.0 * phi1 / (2.0 * Phi1 - 1.0));
+  EXPECT_NEAR(mean_of(v), 10.0, 4.0 * sd / std::sqrt(kN));
+  EXPECT_NEAR(sd_of(v), sd, 4.0 * sd / std::sqrt(kN));
+}
+
+TEST(Dispersion, ChoiceDrawsEachValueWithEqualFrequency) {
+  Distribution d;
+  d.kind = Distribution::Kind::choice;
+  d.choices = {0.0, 0.5, 2.0};
+  const std::vector<double> v = draws(d, kN);
+  for (double c : d.choices) {
+    const double f = std::count(v.begin(), v.end(), c) / static_cast<double>(kN);
+    EXPECT_NEAR(f, 1.0 / 3.0, 4.0 * std::sqrt((1.0 / 3.0) * (2.0 / 3.0) / kN)) << c;
+  }
+}
+
+// Streams are pure functions of (seed, run, parameter): declaring another parameter does not
+// change a parameter's draws, and another seed does.
+TEST(Dispersion, DrawsDependOnlyOnSeedRunAndParameter) {
+  Distribution u;
+  u.kind = Distribution::Kind::uniform;
+  u.min = 0.0;
+  u.max = 1.0;
+  Dispersions one, two;
+  one.of[0] = u;
+  two.of[0] = u;
+  two.of[5] = u;
+  for (long run = 0; run < 50; ++run) {
+    EXPECT_EQ(*draw_case(one, 3, run).value[0], *draw_case(two, 3, run).value[0]);
+    EXPECT_NE(*draw_case(one, 3, run).value[0], *draw_case(one, 4, run).value[0]);
+  }
+}
+
+// ---- the runner ---------------------------------------------------------------------------------
+
+class CampaignRunner : public l1andi::testing::TempDirTest {
+ protected:
+  void SetUp() override {
+    TempDirTest::SetUp();
+    nlohmann::json doc = design::read_json_file(
+        (fs::path(L1ANDI_SOURCE_DIR) / "designs" / "rcam_cruise.json").string());
+    doc["scenarios"]["cg_shift_wings_level"]["duration_s"] = 3.0;
+    doc["scenarios"]["cg_shift_wings_level"]["reference_system"] = false;
+    doc["scenarios"]["cg_shift_wings_level"]["cg_shift"]["time_s"] = 1.5;
+    nlohmann::json& c = doc["campaign"];
+    c["runs"] = 8;
+    c["controllers"] = {"l1andi", "ndi"};
+    c["dispersions"]["shift_time_s"] = {{"uniform", {{"min", 1.0}, {"max", 2.0}}}};
+    c["worst_runs"] = 3;
+    path_ = write("design.json", doc.dump(2));
+    design_ = design::read_design(path_);
+  }
+  nlohmann::json run(const std::string& dir, int threads, int shard = 0, int shards = 1,
+                     bool resume = false) {
+    CampaignOptions o;
+    o.out_dir = (dir_ / dir).string();
+    o.threads = threads;
+    o.shard_index = shard;
+    o.shard_count = shards;
+    o.resume = resume;
+    return run_campaign(design_, *design_.campaign, o);
+  }
+  std::string file(const std::string& dir, const std::string& name) {
+    return slurp(dir_ / dir / name);
+  }
+  std::string path_;
+  design::Design design_;
+};
+
+TEST_F(CampaignRunner, OneTwoAndFourThreadsGiveIdenticalBytes) {
+  run("t1", 1);
+  run("t2", 2);
+  run("t4", 4);
+  EXPECT_EQ(file("t1", "summary.json"), file("t2", "summary.json"));
+  EXPECT_EQ(file("t1", "summary.json"), file("t4", "summary.json"));
+  EXPECT_EQ(file("t1", "runs.jsonl"), file("t4", "runs.jsonl"));
+}
+
+TEST_F(CampaignRunner, FourMergedShardsEqualOneCampaign) {
+  const nlohmann::json whole = run("whole", 2);
+  std::vector<std::string> dirs;
+  for (int k = 0; k < 4; ++k) {
+    run("shard" + std::to_string(k), 1, k, 4);
+    dirs.push_back((dir_ / ("shard" + std::to_string(k))).string());
+  }
+  merge_campaigns(dirs, (dir_ / "merged").string(), design_, *design_.campaign);
+  EXPECT_EQ(file("whole", "summary.json"), file("merged", "summary.json"));
+  EXPECT_EQ(whole.at("runs"), 8);
+}
+
+// Killed mid-way: the log keeps the header, three complete runs and a torn fourth line; the
+// resumed campaign equals the uninterrupted one byte for byte (log and summary).
+TEST_F(CampaignRunner, ResumedCampaignEqualsAnUninterruptedOne) {
+  run("full", 2);
+  const std::string log = file("full", "runs.jsonl");
+  std::size_t cut = 0;
+  for (int lines = 0; lines < 4; ++lines) cut = log.find('\n', cut) + 1;
+  fs::create_directories(dir_ / "part");
+  std::ofstream(dir_ / "part" / "runs.jsonl", std::ios::binary)
+      << log.substr(0, cut) << log.substr(cut, 40);  // + a torn line
+  run("part", 2, 0, 1, true);
+  EXPECT_EQ(file("part", "runs.jsonl"), log);
+  EXPECT_EQ(file("part", "summary.json"), file("full", "summary.json"));
+}
+
+TEST_F(CampaignRunner, ExistingLogWithoutResumeOrWithAnotherHeaderIsBadInput) {
+  run("a", 1);
+  EXPECT_THROW(run("a", 1), design::InputError);
+  design_.campaign->seed += 1;
+  EXPECT_THROW(run("a", 1, 0, 1, true), design::InputError);
+}
+
+// A replayed run reproduces its line of runs.jsonl exactly.
+TEST_F(CampaignRunner, ReplayedRunReproducesItsLine) {
+  run("r", 2);
+  const std::string log = file("r", "runs.jsonl");
+  std::istringstream in(log);
+  std::string line;
+  std::getline(in, line);  // header
+  for (long k = 0; k < 3; ++k) {
+    std::getline(in, line);
+    EXPECT_EQ(fly_run(design_, *design_.campaign, k).dump(), line) << k;
+  }
+}
+
+// Requirement counts in the summary are the counts of the log's verdicts; verdict strings and the
+// success-run number are present; the dispersion table lists every parameter.
+TEST_F(CampaignRunner, SummaryCountsTheLogsVerdicts) {
+  const nlohmann::json s = run("s", 2);
+  std::istringstream in(file("s", "runs.jsonl"));
+  std::string line;
+  std::getline(in, line);
+  long passes = 0, runs = 0;
+  while (std::getline(in, line)) {
+    const nlohmann::json j = nlohmann::json::parse(line);  // named: the loop borrows from it
+    for (const nlohmann::json& r : j.at("results")) {
+      if (r.at("controller") != "ndi") continue;
+      ++runs;
+      passes += r.at("requirements").at("REQ-RATE-1").get<bool>() ? 1 : 0;
+    }
+  }
+  bool found = false;
+  for (const nlohmann::json& q : s.at("requirements")) {
+    if (q.at("id") != "REQ-RATE-1" || q.at("controller") != "ndi") continue;
+    found = true;
+    EXPECT_EQ(q.at("runs"), runs);
+    EXPECT_EQ(q.at("pass_count"), passes);
+    EXPECT_EQ(q.at("success_run_n"), 299);
+    EXPECT_EQ(q.at("verdict"), "INCONCLUSIVE");  // 8 runs cannot show 99 % at 95 %
+  }
+  EXPECT_TRUE(found);
+  EXPECT_EQ(s.at("dispersions").size(), static_cast<std::size_t>(kParameters));
+  EXPECT_EQ(s.at("per_controller").at("l1andi").at("status_counts").at("ok").get<long>() +
+                s.at("per_controller").at("l1andi").at("status_counts").at("saturated").get<long>(),
+            8);
+}
+
+// A case that cannot be flown is counted, not fatal: a mass no trim at 80 m/s can carry.
+TEST_F(CampaignRunner, UntrimmableCaseIsCountedAndFailsTheRequirements) {
+  Distribution heavy;
+  heavy.value = 600000.0;  // kind constant
+  design_.campaign->dispersions.of[static_cast<std::size_t>(Parameter::mass_kg)] = heavy;
+  const nlohmann::json s = run("heavy", 2);
+  EXPECT_EQ(s.at("per_controller").at("ndi").at("status_counts").at("trim_failed"), 8);
+  for (const nlohmann::json& q : s.at("requirements")) EXPECT_EQ(q.at("pass_count"), 0);
+}
+
+}  // namespace
+}  // namespace l1andi::campaign
