@@ -15,3 +15,8 @@ add_executable(l1andi_tune_bench tune_bench.cpp)
 target_link_libraries(l1andi_tune_bench PRIVATE l1andi_design l1andi_app benchmark::benchmark)
 target_compile_definitions(l1andi_tune_bench PRIVATE L1ANDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(l1andi_tune_bench PRIVATE ${L1ANDI_JSON_WARNING_FIXES})
+
+add_executable(l1andi_campaign_bench campaign_bench.cpp)
+target_link_libraries(l1andi_campaign_bench PRIVATE l1andi_campaign benchmark::benchmark)
+target_compile_definitions(l1andi_campaign_bench PRIVATE L1ANDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(l1andi_campaign_bench PRIVATE ${L1ANDI_JSON_WARNING_FIXES})

@@ -132,6 +132,7 @@ CaseSetup apply_case(const design::Design& d, const CampaignSpec& c, const Case&
   CaseSetup cs{d, design::find_scenario(d, c.scenario)};
   design::Design& dd = cs.design;
   sim::SimConfig& sc = cs.scenario.config;
+  sc.reference_system = sc.reference_system && c.reference_system;
   if (auto v = value_of(k, Parameter::mass_kg)) dd.mass_kg = *v;
   if (auto v = value_of(k, Parameter::inertia_scale)) {
     const auto model = design::make_airframe(dd);
@@ -234,7 +235,8 @@ nlohmann::json campaign_header(const design::Design& d, const CampaignSpec& c) {
           {"seed", c.seed},
           {"runs", c.runs},
           {"scenario", c.scenario},
-          {"controllers", kinds}};
+          {"controllers", kinds},
+          {"reference_system", c.reference_system}};
 }
 
 nlohmann::json dispersion_table(const design::Design& d, const CampaignSpec& c) {

@@ -88,6 +88,7 @@ void read_campaign(const nlohmann::json& doc, const std::string& file, Design& d
     throw InputError(file, "/campaign/seed", "the seed must be at most 2^53 (exact in JSON)");
   }
   c.worst_runs = j.value("worst_runs", c.worst_runs);
+  c.reference_system = j.value("reference_system", c.reference_system);
   if (j.contains("dispersions")) {
     const nlohmann::json& ds = j.at("dispersions");
     for (int k = 0; k < campaign::kParameters; ++k) {

@@ -86,6 +86,7 @@ struct CampaignSpec {
   Dispersions dispersions;
   std::vector<Requirement> requirements;
   int worst_runs = 5;  ///< kept per requirement and controller, for replay
+  bool reference_system = false;  ///< fly the scenario's reference system in every run
 };
 
 }  // namespace l1andi::campaign
