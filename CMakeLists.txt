@@ -135,6 +135,27 @@ target_link_libraries(l1andi_campaign PUBLIC l1andi_app l1andi_report l1andi_cam
                       Boost::headers Threads::Threads)
 target_compile_options(l1andi_campaign PRIVATE -Wno-array-bounds -Wno-restrict -Wno-stringop-overflow)
 
+# The main job (issue 7): every stage from design to report.json and report.html. The git commit
+# and build settings are recorded in the report's traceability block (configure-time values).
+execute_process(COMMAND git -C ${CMAKE_CURRENT_SOURCE_DIR} rev-parse HEAD
+                OUTPUT_VARIABLE L1ANDI_GIT_HEAD OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+execute_process(COMMAND git -C ${CMAKE_CURRENT_SOURCE_DIR} diff --quiet HEAD
+                RESULT_VARIABLE L1ANDI_GIT_DIRTY ERROR_QUIET OUTPUT_QUIET)
+if(NOT L1ANDI_GIT_HEAD)
+  set(L1ANDI_GIT_HEAD "unknown")
+elseif(NOT L1ANDI_GIT_DIRTY EQUAL 0)
+  set(L1ANDI_GIT_HEAD "${L1ANDI_GIT_HEAD}-dirty")
+endif()
+add_library(l1andi_job
+  src/job/main_job.cpp
+  src/job/html_report.cpp
+  src/job/sha256.cpp)
+target_link_libraries(l1andi_job PUBLIC l1andi_campaign l1andi_app l1andi_report l1andi_tune)
+target_compile_definitions(l1andi_job PRIVATE L1ANDI_GIT_COMMIT="${L1ANDI_GIT_HEAD}"
+                           L1ANDI_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+                           L1ANDI_CXX_FLAGS="${CMAKE_CXX_FLAGS_RELEASE} -Wall -Wextra -Wpedantic -ffp-contract=off")
+target_compile_options(l1andi_job PRIVATE -Wno-array-bounds -Wno-restrict -Wno-stringop-overflow)
+
 # The `report` layer: JSON results and atomic output files. Only it writes documents.
 add_library(l1andi_report
   src/report/json_results.cpp
@@ -147,6 +168,7 @@ add_executable(l1andi
   src/cli/main.cpp
   src/cli/simulate_command.cpp
   src/cli/campaign_command.cpp
+  src/cli/run_command.cpp
   src/cli/tune_command.cpp)
 # GCC 12 reports -Warray-bounds/-Wrestrict false positives inside inlined nlohmann_json and
 # libstdc++ string code (GCC bugs 105329, 106199); they are not in our code.
@@ -154,7 +176,8 @@ set(L1ANDI_JSON_WARNING_FIXES -Wno-array-bounds -Wno-restrict -Wno-stringop-over
 target_compile_options(l1andi_design PRIVATE ${L1ANDI_JSON_WARNING_FIXES})
 target_compile_options(l1andi_report PRIVATE ${L1ANDI_JSON_WARNING_FIXES})
 target_compile_options(l1andi PRIVATE ${L1ANDI_JSON_WARNING_FIXES})
-target_link_libraries(l1andi PRIVATE l1andi_design l1andi_report l1andi_campaign CLI11::CLI11)
+target_link_libraries(l1andi PRIVATE l1andi_design l1andi_report l1andi_campaign l1andi_job
+                      CLI11::CLI11)
 
 # ---- Tests and benchmarks -----------------------------------------------------------------
 if(L1ANDI_BUILD_TESTS)

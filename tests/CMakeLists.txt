@@ -86,3 +86,9 @@ l1andi_add_test(campaign_tests
   campaign/statistics_test.cpp
   campaign/campaign_test.cpp)
 target_link_libraries(campaign_tests PRIVATE l1andi_campaign)
+
+# The main job: report.json against docs/report.schema.json, a self-contained report.html.
+l1andi_add_test(job_tests
+  job/main_job_test.cpp)
+target_link_libraries(job_tests PRIVATE l1andi_job valijson)
+target_compile_options(job_tests PRIVATE -Wno-array-bounds -Wno-restrict -Wno-stringop-overflow)

@@ -21,6 +21,7 @@
 #include "l1andi/lti/l1_norm.hpp"
 #include "l1andi/report/json_results.hpp"
 #include "campaign_command.hpp"
+#include "run_command.hpp"
 #include "simulate_command.hpp"
 #include "tune_command.hpp"
 
@@ -228,6 +229,9 @@ int main(int argc, char** argv) {
   CLI::App* tune_cmd = l1andi::cli::add_tune_command(app, tuo);
   l1andi::cli::SimulateOptions so;
   CLI::App* simulate_cmd = l1andi::cli::add_simulate_command(app, so);
+  l1andi::cli::RunOptions ro;
+  for (int i = 0; i < argc; ++i) ro.command_line += (i ? " " : "") + std::string(argv[i]);
+  CLI::App* run_cmd = l1andi::cli::add_run_command(app, ro);
   l1andi::cli::CampaignOptionsCli co, mo;
   CLI::App* campaign_cmd = l1andi::cli::add_campaign_command(app, co);
   CLI::App* merge_cmd = l1andi::cli::add_merge_command(app, mo);
@@ -252,6 +256,7 @@ int main(int argc, char** argv) {
     if (tune_cmd->parsed()) return l1andi::cli::run_tune(tuo);
     if (simulate_cmd->parsed()) return l1andi::cli::run_simulate(so);
     if (campaign_cmd->parsed()) return l1andi::cli::run_campaign_cli(co);
+    if (run_cmd->parsed()) return l1andi::cli::run_main_job_cli(ro);
     if (merge_cmd->parsed()) return l1andi::cli::run_merge_cli(mo);
     if (schema->parsed()) {
       std::cout << (markdown ? l1andi::design::design_schema_markdown()

@@ -1,0 +1,52 @@
+#include "run_command.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "l1andi/design/json_input.hpp"
+#include "l1andi/job/main_job.hpp"
+
+namespace l1andi::cli {
+
+CLI::App* add_run_command(CLI::App& app, RunOptions& o) {
+  CLI::App* cmd = app.add_subcommand(
+      "run",
+      "The main job: validate the design, trim the envelope, analyse the L1 design, tune, fly "
+      "every scenario with every controller, run the campaign, and write report.json and "
+      "report.html (default folder reports/<design name>/). Prints the verdict JSON.");
+  cmd->add_option("DESIGN", o.design, "design file (default designs/rcam_cruise.json)");
+  cmd->add_option("-o,--output", o.output_dir, "report folder (default reports/<design name>)");
+  cmd->add_option("--runs", o.runs, "campaign runs (default: the design's /campaign/runs)");
+  cmd->add_flag("--skip-tune", o.skip_tune, "fly the design's own gains; no tuning");
+  cmd->add_option("--threads", o.threads, "campaign threads (default: all cores)");
+  cmd->add_option("--set", o.sets, "override any design value: /json/pointer=VALUE; repeatable")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->allow_extra_args(false);
+  return cmd;
+}
+
+int run_main_job_cli(const RunOptions& o) {
+  job::MainJobOptions m;
+  m.design_path = o.design;
+  for (const std::string& s : o.sets) m.overrides.push_back(design::parse_override(s));
+  m.out_dir = o.output_dir;
+  m.runs = o.runs;
+  m.skip_tune = o.skip_tune;
+  m.threads = o.threads;
+  m.command_line = o.command_line;
+  const auto start = std::chrono::steady_clock::now();
+  m.stage = [&](const std::string& s) {
+    const double t =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::fprintf(stderr, "l1andi run: [%6.1f s] %s\n", t, s.c_str());
+  };
+  const nlohmann::json r = job::run_main_job(m);
+  std::cout << nlohmann::json{{"verdict", r.at("verdict")}, {"requirements", r.at("requirements")}}
+                   .dump(2)
+            << "\n";
+  return 0;
+}
+
+}  // namespace l1andi::cli

@@ -1,0 +1,326 @@
+// The self-contained HTML report: inline CSS and SVG only, a Content-Security-Policy that forbids
+// loading anything, A4-friendly print rules. Every number shown is read from the report JSON.
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "l1andi/job/main_job.hpp"
+
+namespace l1andi::job {
+namespace {
+
+std::string esc(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '&':
+        o += "&amp;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
+    }
+  }
+  return o;
+}
+
+std::string fmt(const nlohmann::json& v, int digits = 4) {
+  if (v.is_null()) return "—";
+  if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
+  if (v.is_string()) return esc(v.get<std::string>());
+  if (!v.is_number()) return esc(v.dump());
+  std::ostringstream os;
+  os.precision(digits);
+  os << v.get<double>();
+  return os.str();
+}
+
+const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
+
+struct Series {
+  std::string label;
+  std::vector<double> x, y;
+  bool dashed = false;
+};
+
+// A line plot with axes, ticks, units, a legend and optional dashed horizontal limit lines.
+std::string svg_plot(const std::string& title, const std::string& xlabel, const std::string& ylabel,
+                     const std::vector<Series>& series, const std::vector<double>& limits = {}) {
+  const double W = 640, H = 260, L = 60, R = 150, T = 24, B = 40;
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const Series& s : series) {
+    for (std::size_t k = 0; k < s.x.size(); ++k) {
+      if (!std::isfinite(s.y[k])) continue;
+      x0 = std::min(x0, s.x[k]);
+      x1 = std::max(x1, s.x[k]);
+      y0 = std::min(y0, s.y[k]);
+      y1 = std::max(y1, s.y[k]);
+    }
+  }
+  for (double l : limits) {
+    y0 = std::min(y0, l);
+    y1 = std::max(y1, l);
+  }
+  if (!(x1 > x0)) x1 = x0 + 1;
+  if (!(y1 > y0)) {
+    y0 -= 1;
+    y1 += 1;
+  }
+  const double pad = 0.05 * (y1 - y0);
+  y0 -= pad;
+  y1 += pad;
+  auto X = [&](double x) { return L + (x - x0) / (x1 - x0) * (W - L - R); };
+  auto Y = [&](double y) { return H - B - (y - y0) / (y1 - y0) * (H - T - B); };
+  std::ostringstream os;
+  os.precision(5);
+  os << "<figure><svg xmlns='http://www.w3.org/2000/svg' viewBox='0 0 " << W << ' ' << H
+     << "' width='100%' role='img' aria-label='" << esc(title) << "'>";
+  os << "<text x='" << L << "' y='16' class='t'>" << esc(title) << "</text>";
+  os << "<rect x='" << L << "' y='" << T << "' width='" << W - L - R << "' height='" << H - T - B
+     << "' fill='none' stroke='#444'/>";
+  for (int i = 0; i <= 4; ++i) {
+    const double xv = x0 + i * (x1 - x0) / 4, yv = y0 + i * (y1 - y0) / 4;
+    os << "<text x='" << X(xv) << "' y='" << H - B + 14 << "' class='k' text-anchor='middle'>" << xv
+       << "</text>";
+    os << "<text x='" << L - 4 << "' y='" << Y(yv) + 4 << "' class='k' text-anchor='end'>" << yv
+       << "</text>";
+    os << "<line x1='" << L << "' x2='" << W - R << "' y1='" << Y(yv) << "' y2='" << Y(yv)
+       << "' stroke='#ddd'/>";
+  }
+  os << "<text x='" << (L + W - R) / 2 << "' y='" << H - 6 << "' class='k' text-anchor='middle'>"
+     << esc(xlabel) << "</text>";
+  os << "<text x='12' y='" << (T + H - B) / 2 << "' class='k' transform='rotate(-90 12 "
+     << (T + H - B) / 2 << ")' text-anchor='middle'>" << esc(ylabel) << "</text>";
+  for (double l : limits) {
+    os << "<line x1='" << L << "' x2='" << W - R << "' y1='" << Y(l) << "' y2='" << Y(l)
+       << "' stroke='#000' stroke-dasharray='6 4'/>";
+  }
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    const Series& s = series[i];
+    os << "<polyline fill='none' stroke-width='1.3' stroke='" << kColours[i % 6] << "'"
+       << (s.dashed ? " stroke-dasharray='4 3'" : "") << " points='";
+    for (std::size_t k = 0; k < s.x.size(); ++k) {
+      if (std::isfinite(s.y[k])) os << X(s.x[k]) << ',' << Y(s.y[k]) << ' ';
+    }
+    os << "'/>";
+    const double ly = T + 12 + 14 * static_cast<double>(i);
+    os << "<line x1='" << W - R + 8 << "' x2='" << W - R + 28 << "' y1='" << ly << "' y2='" << ly
+       << "' stroke='" << kColours[i % 6] << "'/><text x='" << W - R + 32 << "' y='" << ly + 4
+       << "' class='k'>" << esc(s.label) << "</text>";
+  }
+  os << "</svg></figure>\n";
+  return os.str();
+}
+
+std::vector<double> vec(const nlohmann::json& a) {
+  std::vector<double> v;
+  for (const nlohmann::json& x : a) v.push_back(x.is_number() ? x.get<double>() : NAN);
+  return v;
+}
+
+}  // namespace
+
+std::string render_html(const nlohmann::json& r, const nlohmann::json& traces) {
+  std::ostringstream h;
+  h << "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
+       "<meta http-equiv='Content-Security-Policy' content=\"default-src 'none'; "
+       "style-src 'unsafe-inline'; img-src data:\">"
+       "<title>l1andi report</title><style>"
+       "body{font:11pt/1.35 serif;max-width:180mm;margin:10mm auto;color:#111}"
+       "table{border-collapse:collapse;margin:4px 0 12px}td,th{border:1px solid #999;padding:2px "
+       "6px;"
+       "font-size:9pt}th{background:#eee}.PASS{color:#060;font-weight:bold}.FAIL{color:#a00;"
+       "font-weight:bold}.INCONCLUSIVE{color:#960;font-weight:bold}svg .t{font:bold 11px "
+       "sans-serif}"
+       "svg .k{font:9px sans-serif}figure{margin:6px 0;page-break-inside:avoid}"
+       "h2{page-break-after:avoid;border-bottom:1px solid #999}"
+       "@page{size:A4;margin:12mm}@media print{body{margin:0}}</style></head><body>\n";
+  const nlohmann::json& tr = r.at("traceability");
+  h << "<h1>L1-ANDI design review: " << fmt(tr.at("design_file")) << "</h1>\n";
+  const nlohmann::json& v = r.at("verdict");
+  h << "<p id='verdict'>Overall verdict: <span class='" << fmt(v.at("overall")) << "'>"
+    << fmt(v.at("overall")) << "</span> — " << fmt(v.at("pass")) << " pass, " << fmt(v.at("fail"))
+    << " fail, " << fmt(v.at("inconclusive")) << " inconclusive.";
+  if (!v.at("failing").empty()) {
+    h << " Failing:";
+    for (const nlohmann::json& id : v.at("failing")) {
+      h << " <a href='#" << fmt(id) << "'>" << fmt(id) << "</a>";
+    }
+  }
+  h << " Flown gains: " << fmt(r.at("flown_gains")) << ".</p>\n";
+
+  h << "<h2>Requirements</h2><table><tr><th>ID</th><th>requirement</th><th>verdict</th>"
+       "<th>evidence</th></tr>\n";
+  std::vector<nlohmann::json> reqs(r.at("requirements").begin(), r.at("requirements").end());
+  std::stable_sort(reqs.begin(), reqs.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
+    return (a.at("verdict") == "FAIL") > (b.at("verdict") == "FAIL");
+  });
+  for (const nlohmann::json& q : reqs) {
+    h << "<tr id='" << fmt(q.at("id")) << "'><td>" << fmt(q.at("id")) << "</td><td>"
+      << fmt(q.at("text")) << "</td><td class='" << fmt(q.at("verdict")) << "'>"
+      << fmt(q.at("verdict")) << "</td><td>";
+    for (const auto& [k, e] : q.at("evidence").items()) h << esc(k) << " = " << fmt(e) << "; ";
+    h << "</td></tr>\n";
+  }
+  h << "</table>\n";
+
+  h << "<h2>Airframe and trim</h2><p>Model " << fmt(r.at("airframe").at("model")) << ", mass "
+    << fmt(r.at("airframe").at("mass_kg")) << " kg. One trim per CG envelope point.</p>"
+    << "<table><tr><th>point</th><th>status</th><th>residual</th><th>α (deg)</th>"
+       "<th>elevator (deg)</th><th>throttle (rad)</th></tr>\n";
+  for (const nlohmann::json& t : r.at("airframe").at("trims")) {
+    h << "<tr><td>" << fmt(t.at("point")) << "</td><td>" << fmt(t.at("status")) << "</td><td>"
+      << fmt(t.at("residual_norm"), 2) << "</td><td>" << fmt(t.at("alpha_deg")) << "</td><td>"
+      << fmt(t.at("surfaces_deg").at(1)) << "</td><td>" << fmt(t.at("throttle")) << "</td></tr>\n";
+  }
+  h << "</table>\n";
+
+  auto l1_table = [&](const nlohmann::json& l1, const std::string& what) {
+    const nlohmann::json& g = l1.at("gains");
+    h << "<h2>L1 design (" << what << ")</h2><p>K_D = " << fmt(g.at("K_D"))
+      << " 1/s, Γ = " << fmt(g.at("Gamma")) << ", Q = diag(" << fmt(g.at("Q_diag").at(0)) << ", "
+      << fmt(g.at("Q_diag").at(1)) << ", " << fmt(g.at("Q_diag").at(2))
+      << "), λmin = " << fmt(l1.at("lambda_min"))
+      << ", θ_b = " << fmt(l1.at("uncertainty").at("theta_b"))
+      << ", σ_b = " << fmt(l1.at("uncertainty").at("sigma_b")) << " ("
+      << fmt(l1.at("uncertainty").at("method")) << "). Time-delay margin "
+      << fmt(l1.at("time_delay_margin_s")) << " s";
+    if (l1.contains("closed_loop_min_damping")) {
+      h << "; least closed-loop damping " << fmt(l1.at("closed_loop_min_damping")) << " at "
+        << fmt(l1.at("closed_loop_min_damping_frequency_rad_s")) << " rad/s";
+    }
+    h << ".</p><table><tr><th>point</th><th>‖H1‖_L1 [lower, upper]</th><th>(16) value</th>"
+         "<th>met</th></tr>\n";
+    for (const nlohmann::json& p : l1.at("per_point")) {
+      h << "<tr><td>" << fmt(p.at("point")) << "</td><td>" << fmt(p.at("h1_l1_norm"), 6) << " ["
+        << fmt(p.at("h1_lower"), 6) << ", " << fmt(p.at("h1_upper"), 6) << "]</td><td>"
+        << fmt(p.at("condition_value_upper")) << "</td><td>" << fmt(p.at("condition_met"))
+        << "</td></tr>\n";
+    }
+    h << "</table>";
+    if (l1.contains("worst_point_analysis")) {
+      const nlohmann::json& a = l1.at("worst_point_analysis");
+      h << "<p>At the worst point: bound (35) ";
+      h << fmt(a.value("bound35", nlohmann::json()))
+        << " rad/s, (42) x: " << fmt(a.value("bound42_x", nlohmann::json()))
+        << " rad/s, (42) u: " << fmt(a.value("bound42_u", nlohmann::json())) << " rad.</p>";
+    }
+    h << "<ul>";
+    for (const nlohmann::json& s : l1.at("assumptions")) h << "<li>" << fmt(s) << "</li>";
+    h << "</ul>\n";
+  };
+  l1_table(r.at("l1_design"), "design gains");
+  if (r.contains("l1_design_tuned")) l1_table(r.at("l1_design_tuned"), "tuned gains");
+  if (r.at("tuning").contains("status")) {
+    const nlohmann::json& t = r.at("tuning");
+    h << "<h2>Tuning</h2><p>Back end " << fmt(t.value("backend", nlohmann::json())) << ", status "
+      << fmt(t.at("status")) << ", objective " << fmt(t.value("objective_before", nlohmann::json()))
+      << " → " << fmt(t.value("objective_after", nlohmann::json())) << ", "
+      << fmt(t.value("evaluations", nlohmann::json())) << " evaluations.</p>\n";
+  }
+
+  h << "<h2>Scenarios</h2><p>The paper's claims:";
+  for (const nlohmann::json& c : r.at("paper_claims")) h << " " << fmt(c) << ";";
+  h << "</p>\n";
+  for (const auto& [name, sc] : r.at("scenarios").items()) {
+    const nlohmann::json& set = sc.at("settings");
+    h << "<h3 id='scenario-" << esc(name) << "'>" << esc(name) << " — "
+      << fmt(set.at("paper_figures")) << "</h3><p>" << fmt(set.at("description")) << "</p>";
+    h << "<table><tr><th>controller</th><th>status</th><th>p peak</th><th>q peak</th>"
+         "<th>r peak</th><th>α peak</th><th>φ peak</th><th>energy &gt; 5 Hz</th>"
+         "<th>‖x̂ − x‖ / (35)</th><th>‖x_ref − x‖</th><th>least ζ</th></tr>\n";
+    for (const nlohmann::json& run : sc.at("runs")) {
+      const nlohmann::json& m = run.at("metrics");
+      h << "<tr><td>" << fmt(run.at("controller")) << "</td><td>" << fmt(run.at("status"))
+        << "</td>";
+      for (const char* c : {"p", "q", "r", "alpha", "phi"}) {
+        h << "<td>" << fmt(m.at(c).at("peak_abs_error_after_event")) << "</td>";
+      }
+      h << "<td>" << fmt(m.at("surface_rate_energy_above_5hz")) << "</td><td>"
+        << fmt(m.at("max_prediction_error")) << " / " << fmt(m.at("bound35")) << "</td><td>"
+        << fmt(m.at("max_reference_deviation_x")) << "</td><td>"
+        << fmt(run.at("closed_loop_min_damping")) << "</td></tr>\n";
+    }
+    h << "</table><p>Errors after " << fmt(set.at("metrics_event_s"))
+      << " s; deg/s for rates, deg for angles; energy in (deg/s)²·s.</p>\n";
+    if (!traces.contains(name)) continue;
+    const bool attitude = set.at("loop") == "attitude";
+    const std::vector<std::pair<std::string, std::string>> plots =
+        attitude ? std::vector<std::pair<std::string, std::string>>{{"alpha", "α (deg)"},
+                                                                    {"phi", "φ (deg)"},
+                                                                    {"q", "q (deg/s)"},
+                                                                    {"elevator", "elevator (deg)"}}
+                 : std::vector<std::pair<std::string, std::string>>{{"p", "p (deg/s)"},
+                                                                    {"q", "q (deg/s)"},
+                                                                    {"r", "r (deg/s)"},
+                                                                    {"elevator", "elevator (deg)"},
+                                                                    {"sigma_hat_q", "σ̂_q (deg)"}};
+    for (const auto& [key, label] : plots) {
+      std::vector<Series> series;
+      for (const auto& [ctl, t] : traces.at(name).items()) {
+        series.push_back({ctl, vec(t.at("t")), vec(t.at(key)), false});
+      }
+      h << svg_plot(name + ": " + label, "time (s)", label, series);
+    }
+    std::vector<Series> pe;
+    double b35 = NAN;
+    for (const nlohmann::json& run : sc.at("runs")) {
+      const std::string ctl = run.at("controller").get<std::string>();
+      if (ctl != "l1andi") continue;
+      const nlohmann::json& t = traces.at(name).at(ctl);
+      pe.push_back({"‖x̂ − x‖∞ (L1-ANDI)", vec(t.at("t")), vec(t.at("prediction_error")), false});
+      if (run.at("metrics").at("bound35").is_number()) b35 = run.at("metrics").at("bound35");
+    }
+    if (!pe.empty()) {
+      h << svg_plot(name + ": prediction error and bound (35) (dashed)", "time (s)", "deg/s", pe,
+                    std::isfinite(b35) ? std::vector<double>{b35} : std::vector<double>{});
+    }
+  }
+
+  if (r.contains("campaign")) {
+    const nlohmann::json& c = r.at("campaign");
+    h << "<h2>Campaign</h2><p>" << fmt(c.at("runs")) << " runs of " << fmt(c.at("scenario"))
+      << ", seed " << fmt(c.at("seed"))
+      << ".</p><table><tr><th>parameter</th><th>unit</th>"
+         "<th>nominal</th><th>distribution</th><th>source</th></tr>\n";
+    for (const nlohmann::json& d : c.at("dispersions")) {
+      h << "<tr><td>" << fmt(d.at("parameter")) << "</td><td>" << fmt(d.at("unit")) << "</td><td>"
+        << fmt(d.at("nominal")) << "</td><td>" << fmt(d.at("distribution")) << "</td><td>"
+        << fmt(d.at("source")) << "</td></tr>\n";
+    }
+    h << "</table><table><tr><th>requirement</th><th>controller</th><th>passes</th>"
+         "<th>lower bound</th><th>verdict</th><th>worst runs (replay: l1andi simulate DESIGN "
+         "--campaign-run K)</th></tr>\n";
+    for (const nlohmann::json& q : c.at("requirements")) {
+      h << "<tr><td>" << fmt(q.at("id")) << "</td><td>" << fmt(q.at("controller")) << "</td><td>"
+        << fmt(q.at("pass_count")) << "/" << fmt(q.at("runs")) << "</td><td>"
+        << fmt(q.at("lower_bound")) << " @ " << fmt(q.at("confidence")) << "</td><td class='"
+        << fmt(q.at("verdict")) << "'>" << fmt(q.at("verdict")) << "</td><td>";
+      for (const nlohmann::json& w : q.at("worst_runs")) {
+        h << fmt(w.at("run")) << " (" << fmt(w.at("value")) << ") ";
+      }
+      h << "</td></tr>\n";
+    }
+    h << "</table>\n";
+  }
+  h << "<h2>Limitations</h2><ul>";
+  for (const nlohmann::json& l : r.at("limitations")) h << "<li>" << fmt(l) << "</li>";
+  h << "</ul><h2>Traceability</h2><table>";
+  for (const char* k : {"tool", "version", "git_commit", "build_type", "compiler", "cxx_flags",
+                        "command_line", "design_file", "design_sha256", "rng", "campaign_seed",
+                        "host", "threads", "started_utc", "finished_utc"}) {
+    h << "<tr><th>" << k << "</th><td>" << fmt(tr.value(k, nlohmann::json())) << "</td></tr>";
+  }
+  h << "</table></body></html>\n";
+  return h.str();
+}
+
+}  // namespace l1andi::job

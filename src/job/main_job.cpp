@@ -1,0 +1,350 @@
+#include "l1andi/job/main_job.hpp"
+
+#include <unistd.h>
+
+#include <Eigen/Eigenvalues>
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <thread>
+
+#include "l1andi/analysis/l1_design.hpp"
+#include "l1andi/app/scenario_run.hpp"
+#include "l1andi/app/tuning_closed_loop.hpp"
+#include "l1andi/campaign/campaign.hpp"
+#include "l1andi/core/error.hpp"
+#include "l1andi/core/version.hpp"
+#include "l1andi/design/json_input.hpp"
+#include "l1andi/design/tuning.hpp"
+#include "l1andi/report/json_results.hpp"
+#include "l1andi/report/simulation_results.hpp"
+#include "l1andi/report/tune_json.hpp"
+#include "l1andi/tune/l1_tuning.hpp"
+
+#ifndef L1ANDI_GIT_COMMIT
+#define L1ANDI_GIT_COMMIT "unknown"
+#endif
+#ifndef L1ANDI_BUILD_TYPE
+#define L1ANDI_BUILD_TYPE "unknown"
+#endif
+#ifndef L1ANDI_CXX_FLAGS
+#define L1ANDI_CXX_FLAGS "unknown"
+#endif
+
+namespace l1andi::job {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+nlohmann::json traceability(const MainJobOptions& o, const design::Design& d, int threads) {
+  char host[256] = "unknown";
+  gethostname(host, sizeof host - 1);
+  return {
+    {"tool", "l1andi"}, {"version", kVersion}, {"git_commit", L1ANDI_GIT_COMMIT},
+        {"build_type", L1ANDI_BUILD_TYPE}, {"cxx_flags", L1ANDI_CXX_FLAGS},
+#if defined(__clang__)
+        {"compiler", std::string("clang ") + __clang_version__},
+#elif defined(__GNUC__)
+        {"compiler", std::string("gcc ") + __VERSION__},
+#endif
+        {"libraries",
+         {{"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." +
+                        std::to_string(EIGEN_MAJOR_VERSION) + "." +
+                        std::to_string(EIGEN_MINOR_VERSION)},
+          {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
+                                std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
+                                std::to_string(NLOHMANN_JSON_VERSION_PATCH)}}},
+        {"command_line", o.command_line}, {"design_file", o.design_path},
+        {"design_sha256", sha256_hex(slurp(o.design_path))}, {"design_resolved", d.document},
+        {"rng", "Philox4x32-10 (Random123), key = campaign seed, counter = (index, purpose, run)"},
+        {"campaign_seed", d.campaign ? nlohmann::json(d.campaign->seed) : nlohmann::json()},
+        {"host", host}, {
+      "threads", threads
+    }
+  };
+}
+
+nlohmann::json gains_json(const tune::Gains& g) {
+  return {{"K_D", g.K_D},
+          {"Gamma", g.Gamma},
+          {"Q_diag", {g.q(0), g.q(1), g.q(2)}},
+          {"omega_rad_s", {g.omega_rad_s(0), g.omega_rad_s(1), g.omega_rad_s(2)}}};
+}
+
+// The L1 design of `gains` at every envelope point (NOTES §4-5): the certified ‖H1‖_L1 and (16)
+// per point at λmin, and the bounds at the worst point.
+nlohmann::json l1_design_json(const design::TuningSetup& s, const tune::Gains& g,
+                              const tune::TuningFigures& fig) {
+  nlohmann::json points = nlohmann::json::array();
+  std::optional<analysis::L1DesignAnalysis> worst;
+  double worst_h1 = -1.0;
+  for (const tune::EnvelopePoint& p : s.points) {
+    analysis::L1DesignInputs in;
+    in.A_m = Eigen::Matrix3d((-g.omega_rad_s).asDiagonal());
+    in.G = p.G;
+    in.K_D = g.K_D;
+    in.lambda_min = s.spec.lambda_min;
+    in.Gamma = g.Gamma;
+    in.Q = Eigen::Matrix3d(g.q.asDiagonal());
+    in.theta_b = s.spec.uncertainty.theta_b;
+    in.sigma_b = s.spec.uncertainty.sigma_b;
+    in.d_theta = s.spec.uncertainty.d_theta;
+    in.d_sigma = s.spec.uncertainty.d_sigma;
+    const analysis::L1DesignAnalysis a = analysis::analyse_l1_design(in, 1e-9);
+    points.push_back({{"point", p.name},
+                      {"cg_offset_m", {p.cg_offset_m(0), p.cg_offset_m(1), p.cg_offset_m(2)}},
+                      {"h1_l1_norm", a.h1.value},
+                      {"h1_lower", a.h1.lower},
+                      {"h1_upper", a.h1.upper},
+                      {"condition_value", a.condition_value},
+                      {"condition_value_upper", a.condition_value_upper},
+                      {"condition_met", a.condition_met}});
+    if (a.h1.upper > worst_h1) {
+      worst_h1 = a.h1.upper;
+      worst = a;
+    }
+  }
+  nlohmann::json j = {{"gains", gains_json(g)},
+                      {"lambda_min", s.spec.lambda_min},
+                      {"uncertainty",
+                       {{"method", s.uncertainty_method},
+                        {"theta_b", s.spec.uncertainty.theta_b},
+                        {"sigma_b", s.spec.uncertainty.sigma_b},
+                        {"d_theta", s.spec.uncertainty.d_theta},
+                        {"d_sigma", s.spec.uncertainty.d_sigma}}},
+                      {"condition_margin", s.spec.condition_margin},
+                      {"per_point", points},
+                      {"worst_point", fig.worst_point},
+                      {"time_delay_margin_s", fig.time_delay_margin_s}};
+  if (fig.damping) {
+    j["closed_loop_min_damping"] = fig.damping->damping;
+    j["closed_loop_min_damping_frequency_rad_s"] = fig.damping->frequency_rad_s;
+  }
+  if (worst) j["worst_point_analysis"] = report::l1_design_json(*worst, 1e-9);
+  j["assumptions"] = {
+      "Assumption 4 of the paper: |theta| <= theta_b and |sigma| <= sigma_b over the envelope "
+      "(here: " +
+          s.uncertainty_method + ")",
+      "d_theta, d_sigma bound the rates of the true parameters; an instantaneous CG shift is a "
+      "step "
+      "(infinite rate at one instant): (35) with d = 0 still holds for piecewise-constant "
+      "parameters inside the projection boxes, (42) assumes slowly varying lambda-hat (NOTES 5)",
+      "the actuators and the zero-order hold are not in the analysis; the closed-loop damping "
+      "(linearised simulation) covers them"};
+  return j;
+}
+
+// Series of a run for the plots, decimated to at most ~400 points.
+nlohmann::json trace_json(const sim::SimResult& r) {
+  const std::size_t step = std::max<std::size_t>(1, r.log.size() / 400);
+  nlohmann::json t = {{"t", nlohmann::json::array()}};
+  const char* names[] = {"p",           "q",           "r",           "alpha",
+                         "beta",        "phi",         "p_cmd",       "q_cmd",
+                         "r_cmd",       "aileron",     "elevator",    "rudder",
+                         "sigma_hat_p", "sigma_hat_q", "sigma_hat_r", "prediction_error"};
+  for (const char* n : names) t[n] = nlohmann::json::array();
+  for (std::size_t k = 0; k < r.log.size(); k += step) {
+    const sim::LogSample& s = r.log[k];
+    t["t"].push_back(s.t_s);
+    for (int j = 0; j < 3; ++j) {
+      t[names[j]].push_back(s.x(3 + j) * kRadToDeg);
+      t[names[3 + j]].push_back(s.x2_rad(j) * kRadToDeg);
+      t[names[6 + j]].push_back(s.omega_cmd_rad_s(j) * kRadToDeg);
+      t[names[9 + j]].push_back(s.surfaces_rad(j) * kRadToDeg);
+      t[names[12 + j]].push_back(s.signals.sigma_hat(j) * kRadToDeg);
+    }
+    t["prediction_error"].push_back(s.signals.prediction_error_inf * kRadToDeg);
+  }
+  return t;
+}
+
+void add_requirement(nlohmann::json& reqs, const std::string& id, const std::string& text,
+                     const std::string& verdict, const nlohmann::json& evidence) {
+  reqs.push_back({{"id", id}, {"text", text}, {"verdict", verdict}, {"evidence", evidence}});
+}
+
+}  // namespace
+
+nlohmann::json run_main_job(const MainJobOptions& o) {
+  auto stage = [&](const std::string& s) {
+    if (o.stage) o.stage(s);
+  };
+  const std::string started = utc_now();
+  stage("design");
+  const design::Design d = design::read_design(o.design_path, o.overrides);
+  const std::string out_dir = o.out_dir.empty()
+                                  ? (fs::path("reports") / fs::path(o.design_path).stem()).string()
+                                  : o.out_dir;
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw Error("output", "cannot create the folder '" + out_dir + "': " + ec.message());
+  const int threads = o.threads > 0
+                          ? o.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+
+  nlohmann::json report = {{"report_schema_version", 1}};
+  report["traceability"] = traceability(o, d, threads);
+  report["traceability"]["started_utc"] = started;
+
+  stage("trim envelope");
+  const design::TuningSetup setup = design::tuning_setup(d);
+  nlohmann::json trims = nlohmann::json::array();
+  for (const tune::EnvelopeTrim& t : setup.envelope) {
+    const airframe::OperatingPoint& op = t.trim.point;
+    trims.push_back(
+        {{"point", t.name},
+         {"cg_offset_m", {t.mass.cg_offset_m(0), t.mass.cg_offset_m(1), t.mass.cg_offset_m(2)}},
+         {"status", airframe::to_string(t.trim.status)},
+         {"residual_norm", t.trim.residual_norm},
+         {"alpha_deg", std::atan2(op.x(2), op.x(0)) * kRadToDeg},
+         {"surfaces_deg",
+          {op.u.surfaces_rad(0) * kRadToDeg, op.u.surfaces_rad(1) * kRadToDeg,
+           op.u.surfaces_rad(2) * kRadToDeg}},
+         {"throttle", op.u.throttles.size() > 0 ? op.u.throttles(0) : 0.0}});
+  }
+  report["airframe"] = {{"model", d.airframe_model}, {"mass_kg", d.mass_kg}, {"trims", trims}};
+
+  stage("L1 design analysis");
+  const tune::ClosedLoopModel model = app::tuning_closed_loop(d, setup.spec);
+  const tune::TuningFigures before =
+      tune::evaluate_gains(setup.spec, setup.points, setup.start, 1e-9, &model);
+  report["l1_design"] = l1_design_json(setup, setup.start, before);
+
+  design::Design flown = d;
+  std::string flown_gains = "design";
+  if (o.skip_tune) {
+    report["tuning"] = {{"skipped", "--skip-tune"}};
+  } else {
+    stage("tuning");
+    const tune::TuneResult r = tune::tune(setup.spec, setup.points, setup.start, {}, &model);
+    report["tuning"] =
+        report::tune_summary_json(setup.spec, r, setup.uncertainty_method, setup.estimate);
+    if (r.status == tune::TuneStatus::converged || r.status == tune::TuneStatus::max_evaluations) {
+      flown = app::with_gains(d, r.after.gains);
+      flown_gains = "tuned";
+      report["l1_design_tuned"] = l1_design_json(setup, r.after.gains, r.after);
+    }
+  }
+  report["flown_gains"] = flown_gains;
+
+  nlohmann::json scenarios = nlohmann::json::object(), traces = nlohmann::json::object();
+  const app::PreparedDesign prepared = app::prepare(flown);
+  for (const design::ScenarioSpec& s : flown.scenarios) {
+    stage("scenario " + s.name);
+    nlohmann::json runs = nlohmann::json::array(), tr = nlohmann::json::object();
+    for (control::ControllerKind k : s.controllers) {
+      const app::ScenarioRun run = app::run_scenario(flown, prepared, s, k);
+      nlohmann::json j = report::scenario_run_json(run);
+      const nlohmann::json& m = j.at("metrics");
+      if (m.at("bound35").is_number() && m.at("max_prediction_error").is_number()) {
+        j["bound35_ratio"] =
+            m.at("max_prediction_error").get<double>() / m.at("bound35").get<double>();
+      }
+      runs.push_back(j);
+      tr[control::to_string(k)] = trace_json(run.result);
+    }
+    scenarios[s.name] = {{"settings", report::scenario_json(s, prepared.actuators)},
+                         {"runs", runs}};
+    traces[s.name] = tr;
+  }
+  report["scenarios"] = scenarios;
+  report["paper_claims"] = {"NDI degrades strongly after the CG shift",
+                            "MRAC oscillates at Gamma = 400", "L1-ANDI and L1 do not oscillate",
+                            "L1-ANDI overshoots less than L1 and ANDI",
+                            "L1 and MRAC estimates are much larger than L1-ANDI's"};
+
+  nlohmann::json requirements = nlohmann::json::array();
+  const bool condition_ok = before.condition_value_upper <= 1.0 - setup.spec.condition_margin;
+  add_requirement(requirements, "REQ-L1-16",
+                  "The L1-norm condition (16) holds with the design margin at every envelope point "
+                  "(certified upper bound of ||H1||_L1 theta_b <= 1 - margin)",
+                  condition_ok ? "PASS" : "FAIL",
+                  {{"condition_value_upper", before.condition_value_upper},
+                   {"limit", 1.0 - setup.spec.condition_margin},
+                   {"worst_point", before.worst_point}});
+  if (setup.spec.zeta_min && before.damping) {
+    add_requirement(
+        requirements, "REQ-L1-DAMPING",
+        "The linearised closed loop (L1-ANDI, design gains) has least damping >= zeta_min",
+        before.damping->damping >= *setup.spec.zeta_min ? "PASS" : "FAIL",
+        {{"damping", before.damping->damping},
+         {"frequency_rad_s", before.damping->frequency_rad_s},
+         {"limit", *setup.spec.zeta_min}});
+  }
+  if (flown.campaign) {
+    stage("campaign");
+    campaign::CampaignSpec c = *flown.campaign;
+    if (o.runs) c.runs = *o.runs;
+    campaign::CampaignOptions co;
+    co.out_dir = (fs::path(out_dir) / "campaign").string();
+    co.threads = threads;
+    fs::remove_all(co.out_dir, ec);  // the job's own intermediate output
+    const nlohmann::json summary = campaign::run_campaign(flown, c, co);
+    report["campaign"] = summary;
+    for (const nlohmann::json& q : summary.at("requirements")) {
+      if (q.at("controller") != "l1andi") continue;  // the controller under review
+      add_requirement(requirements, q.at("id").get<std::string>(), q.at("text").get<std::string>(),
+                      q.at("verdict").get<std::string>(),
+                      {{"pass_count", q.at("pass_count")},
+                       {"runs", q.at("runs")},
+                       {"lower_bound", q.at("lower_bound")},
+                       {"confidence", q.at("confidence")},
+                       {"probability", q.at("probability")}});
+    }
+  }
+  long pass = 0, fail = 0, inconclusive = 0;
+  nlohmann::json failing = nlohmann::json::array();
+  for (const nlohmann::json& q : requirements) {
+    const std::string v = q.at("verdict").get<std::string>();
+    if (v == "PASS") ++pass;
+    if (v == "FAIL") {
+      ++fail;
+      failing.push_back(q.at("id"));
+    }
+    if (v == "INCONCLUSIVE") ++inconclusive;
+  }
+  report["verdict"] = {{"overall", fail > 0           ? "FAIL"
+                                   : inconclusive > 0 ? "INCONCLUSIVE"
+                                                      : "PASS"},
+                       {"pass", pass},
+                       {"fail", fail},
+                       {"inconclusive", inconclusive},
+                       {"failing", failing}};
+  report["requirements"] = requirements;
+  report["limitations"] = {
+      "The airframe is the public GARTEUR RCAM, not the paper's aircraft (CATIA/Xflow data are not "
+      "public): figures are comparable in kind, not in value.",
+      "Table 1 of the paper (omega_p, omega_q, omega_r and the outer-loop omega, xi) is missing; "
+      "the "
+      "design file's choices and rationale are used.",
+      "RCAM data marked unconfirmed in airframes.md (e.g. the throttle rate limit) are flagged "
+      "`confirmed: false` in the actuator table.",
+      "The bounds (35) and (42) do not model actuators, sampling or delay; the campaign and the "
+      "linearised damping do."};
+  report["traceability"]["finished_utc"] = utc_now();
+
+  stage("report");
+  report::write_file_atomically((fs::path(out_dir) / "report.json").string(),
+                                report.dump(2) + "\n");
+  report::write_file_atomically((fs::path(out_dir) / "report.html").string(),
+                                render_html(report, traces));
+  return report;
+}
+
+}  // namespace l1andi::job
