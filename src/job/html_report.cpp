@@ -49,11 +49,13 @@ struct Series {
   std::string label;
   std::vector<double> x, y;
   bool dashed = false;
+  bool points = false;  ///< a scatter of dots instead of a line
 };
 
 // A line plot with axes, ticks, units, a legend and optional dashed horizontal limit lines.
 std::string svg_plot(const std::string& title, const std::string& xlabel, const std::string& ylabel,
-                     const std::vector<Series>& series, const std::vector<double>& limits = {}) {
+                     const std::vector<Series>& series, const std::vector<double>& limits = {},
+                     const std::vector<double>& xlimits = {}) {
   const double W = 640, H = 260, L = 60, R = 150, T = 24, B = 40;
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   for (const Series& s : series) {
@@ -68,6 +70,10 @@ std::string svg_plot(const std::string& title, const std::string& xlabel, const 
   for (double l : limits) {
     y0 = std::min(y0, l);
     y1 = std::max(y1, l);
+  }
+  for (double l : xlimits) {
+    x0 = std::min(x0, l);
+    x1 = std::max(x1, l);
   }
   if (!(x1 > x0)) x1 = x0 + 1;
   if (!(y1 > y0)) {
@@ -103,14 +109,26 @@ std::string svg_plot(const std::string& title, const std::string& xlabel, const 
     os << "<line x1='" << L << "' x2='" << W - R << "' y1='" << Y(l) << "' y2='" << Y(l)
        << "' stroke='#000' stroke-dasharray='6 4'/>";
   }
+  for (double l : xlimits) {
+    os << "<line y1='" << T << "' y2='" << H - B << "' x1='" << X(l) << "' x2='" << X(l)
+       << "' stroke='#000' stroke-dasharray='6 4'/>";
+  }
   for (std::size_t i = 0; i < series.size(); ++i) {
     const Series& s = series[i];
-    os << "<polyline fill='none' stroke-width='1.3' stroke='" << kColours[i % 6] << "'"
-       << (s.dashed ? " stroke-dasharray='4 3'" : "") << " points='";
-    for (std::size_t k = 0; k < s.x.size(); ++k) {
-      if (std::isfinite(s.y[k])) os << X(s.x[k]) << ',' << Y(s.y[k]) << ' ';
+    if (s.points) {
+      for (std::size_t k = 0; k < s.x.size(); ++k) {
+        if (!std::isfinite(s.y[k])) continue;
+        os << "<circle r='1.6' fill='" << kColours[i % 6] << "' cx='" << X(s.x[k]) << "' cy='"
+           << Y(s.y[k]) << "'/>";
+      }
+    } else {
+      os << "<polyline fill='none' stroke-width='1.3' stroke='" << kColours[i % 6] << "'"
+         << (s.dashed ? " stroke-dasharray='4 3'" : "") << " points='";
+      for (std::size_t k = 0; k < s.x.size(); ++k) {
+        if (std::isfinite(s.y[k])) os << X(s.x[k]) << ',' << Y(s.y[k]) << ' ';
+      }
+      os << "'/>";
     }
-    os << "'/>";
     const double ly = T + 12 + 14 * static_cast<double>(i);
     os << "<line x1='" << W - R + 8 << "' x2='" << W - R + 28 << "' y1='" << ly << "' y2='" << ly
        << "' stroke='" << kColours[i % 6] << "'/><text x='" << W - R + 32 << "' y='" << ly + 4
@@ -118,6 +136,33 @@ std::string svg_plot(const std::string& title, const std::string& xlabel, const 
   }
   os << "</svg></figure>\n";
   return os.str();
+}
+
+// Histogram (20 bins) drawn as a step line, with the requirement limit as a dashed vertical line.
+std::string svg_histogram(const std::string& title, const std::string& xlabel,
+                          const std::vector<double>& values, double limit) {
+  std::vector<double> v;
+  for (double x : values) {
+    if (std::isfinite(x)) v.push_back(x);
+  }
+  if (v.empty()) return {};
+  double lo = std::min(*std::min_element(v.begin(), v.end()), limit);
+  double hi = std::max(*std::max_element(v.begin(), v.end()), limit);
+  if (!(hi > lo)) hi = lo + 1.0;
+  const int bins = 20;
+  std::vector<double> count(bins, 0.0);
+  for (double x : v) {
+    count[static_cast<std::size_t>(
+        std::min(bins - 1, static_cast<int>((x - lo) / (hi - lo) * bins)))] += 1.0;
+  }
+  Series s{"runs per bin", {}, {}};
+  for (int b = 0; b < bins; ++b) {
+    const double a = lo + (hi - lo) * b / bins, z = lo + (hi - lo) * (b + 1) / bins;
+    s.x.insert(s.x.end(), {a, a, z, z});
+    s.y.insert(s.y.end(),
+               {0.0, count[static_cast<std::size_t>(b)], count[static_cast<std::size_t>(b)], 0.0});
+  }
+  return svg_plot(title, xlabel, "runs", {s}, {}, {limit});
 }
 
 std::vector<double> vec(const nlohmann::json& a) {
@@ -310,6 +355,43 @@ std::string render_html(const nlohmann::json& r, const nlohmann::json& traces) {
       h << "</td></tr>\n";
     }
     h << "</table>\n";
+    if (traces.contains("__campaign")) {
+      const nlohmann::json& cp = traces.at("__campaign");
+      for (const nlohmann::json& q : c.at("requirements")) {
+        if (q.at("controller") != "l1andi") continue;
+        const std::string id = q.at("id").get<std::string>();
+        if (!cp.at("metrics").contains(id)) continue;
+        const nlohmann::json& m = cp.at("metrics").at(id);
+        const double limit =
+            q.contains("max") ? q.at("max").get<double>() : q.at("min").get<double>();
+        const std::vector<double> v = vec(m.at("l1andi"));
+        h << svg_histogram(
+            id + " (L1-ANDI): " + q.at("metric").get<std::string>() + ", limit dashed",
+            q.at("metric").get<std::string>(), v, limit);
+        std::vector<Series> cdf;
+        for (const auto& [ctl, vals] : m.items()) {
+          std::vector<double> sorted = vec(vals);
+          sorted.erase(std::remove_if(sorted.begin(), sorted.end(),
+                                      [](double x) { return !std::isfinite(x); }),
+                       sorted.end());
+          std::sort(sorted.begin(), sorted.end());
+          Series sr{ctl, {}, {}};
+          for (std::size_t k = 0; k < sorted.size(); ++k) {
+            sr.x.push_back(sorted[k]);
+            sr.y.push_back(static_cast<double>(k + 1) / static_cast<double>(sorted.size()));
+          }
+          cdf.push_back(sr);
+        }
+        h << svg_plot(id + ": empirical CDF per controller, limit dashed",
+                      q.at("metric").get<std::string>(), "fraction of runs", cdf, {}, {limit});
+        std::vector<Series> scatter;
+        for (const auto& [ctl, vals] : m.items()) {
+          scatter.push_back({ctl, vec(cp.at("cg_shift_norm_m")), vec(vals), false, true});
+        }
+        h << svg_plot(id + ": CG shift |dr| vs the metric", "|dr| (m)",
+                      q.at("metric").get<std::string>(), scatter, {limit});
+      }
+    }
   }
   h << "<h2>Limitations</h2><ul>";
   for (const nlohmann::json& l : r.at("limitations")) h << "<li>" << fmt(l) << "</li>";

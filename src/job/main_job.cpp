@@ -297,6 +297,32 @@ nlohmann::json run_main_job(const MainJobOptions& o) {
     fs::remove_all(co.out_dir, ec);  // the job's own intermediate output
     const nlohmann::json summary = campaign::run_campaign(flown, c, co);
     report["campaign"] = summary;
+    // Per-run values of the requirement metrics and the CG shift size, for the report's plots.
+    nlohmann::json plots = {{"cg_shift_norm_m", nlohmann::json::array()},
+                            {"metrics", nlohmann::json::object()}};
+    std::ifstream log((fs::path(co.out_dir) / "runs.jsonl").string());
+    std::string line;
+    std::getline(log, line);  // header
+    const Vec3 nominal_shift = design::find_scenario(flown, c.scenario).config.cg_after_m;
+    while (std::getline(log, line)) {
+      const nlohmann::json run = nlohmann::json::parse(line);
+      const nlohmann::json& k = run.at("case");
+      Vec3 dr = nominal_shift;
+      const char* axes[] = {"cg_shift_x_m", "cg_shift_y_m", "cg_shift_z_m"};
+      for (int a = 0; a < 3; ++a) {
+        if (k.contains(axes[a])) dr(a) = k.at(axes[a]).get<double>();
+      }
+      plots["cg_shift_norm_m"].push_back(dr.norm());
+      for (const nlohmann::json& res : run.at("results")) {
+        for (const campaign::Requirement& q : c.requirements) {
+          const nlohmann::json::json_pointer ptr(q.metric);
+          const bool has = res.contains("metrics") && res.at("metrics").contains(ptr);
+          plots["metrics"][q.id][res.at("controller").get<std::string>()].push_back(
+              has ? res.at("metrics").at(ptr) : nlohmann::json());
+        }
+      }
+    }
+    traces["__campaign"] = plots;
     for (const nlohmann::json& q : summary.at("requirements")) {
       if (q.at("controller") != "l1andi") continue;  // the controller under review
       add_requirement(requirements, q.at("id").get<std::string>(), q.at("text").get<std::string>(),
