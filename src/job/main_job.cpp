@@ -186,8 +186,8 @@ nlohmann::json run_main_job(const MainJobOptions& o) {
     if (o.stage) o.stage(s);
   };
   const std::string started = utc_now();
-  stage("design");
   const design::Design d = design::read_design(o.design_path, o.overrides);
+  stage("design " + o.design_path + " validated");
   const std::string out_dir = o.out_dir.empty()
                                   ? (fs::path("reports") / fs::path(o.design_path).stem()).string()
                                   : o.out_dir;
