@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "cli_options.hpp"
 #include "l1andi/campaign/campaign.hpp"
 #include "l1andi/design/design_file.hpp"
 #include "l1andi/design/json_input.hpp"
@@ -83,16 +84,11 @@ CLI::App* add_campaign_command(CLI::App& app, CampaignOptionsCli& o) {
                   "run the K-th of N disjoint slices (runs i with i mod N = K); default from "
                   "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT when set");
   cmd->add_flag("--resume", o.resume, "continue an interrupted campaign in the same folder");
-  // One value per occurrence, so that a repeated option never swallows positional arguments.
-  cmd->add_option("--controller", o.controllers, "controllers to fly (repeatable; default all)")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
-      ->allow_extra_args(false)
+  one_value_each(cmd->add_option("--controller", o.controllers,
+                                 "controllers to fly (repeatable; default all)"))
       ->check(CLI::IsMember({"l1andi", "ndi", "andi", "l1", "mrac", "all"}));
-  cmd->add_option("--set", o.sets, "override any design value: /json/pointer=VALUE; repeatable")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
-      ->allow_extra_args(false);
+  one_value_each(cmd->add_option("--set", o.sets,
+                                 "override any design value: /json/pointer=VALUE; repeatable"));
   return cmd;
 }
 
@@ -106,15 +102,9 @@ CLI::App* add_merge_command(CLI::App& app, CampaignOptionsCli& o) {
   cmd->add_option("-o,--output", o.output_dir, "merged folder")->required();
   cmd->add_option("--runs", o.runs, "as given to the shards");
   cmd->add_option("--seed", o.seed, "as given to the shards");
-  cmd->add_option("--controller", o.controllers, "as given to the shards")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
-      ->allow_extra_args(false)
+  one_value_each(cmd->add_option("--controller", o.controllers, "as given to the shards"))
       ->check(CLI::IsMember({"l1andi", "ndi", "andi", "l1", "mrac", "all"}));
-  cmd->add_option("--set", o.sets, "as given to the shards")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
-      ->allow_extra_args(false);
+  one_value_each(cmd->add_option("--set", o.sets, "as given to the shards"));
   return cmd;
 }
 

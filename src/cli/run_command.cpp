@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "cli_options.hpp"
 #include "l1andi/design/json_input.hpp"
 #include "l1andi/job/main_job.hpp"
 
@@ -20,10 +21,8 @@ CLI::App* add_run_command(CLI::App& app, RunOptions& o) {
   cmd->add_option("--runs", o.runs, "campaign runs (default: the design's /campaign/runs)");
   cmd->add_flag("--skip-tune", o.skip_tune, "fly the design's own gains; no tuning");
   cmd->add_option("--threads", o.threads, "campaign threads (default: all cores)");
-  cmd->add_option("--set", o.sets, "override any design value: /json/pointer=VALUE; repeatable")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
-      ->allow_extra_args(false);
+  one_value_each(cmd->add_option("--set", o.sets,
+                                 "override any design value: /json/pointer=VALUE; repeatable"));
   return cmd;
 }
 
