@@ -92,6 +92,7 @@ std::string svg_plot(const std::string& title, const std::string& xlabel, const 
   os << "<text x='" << L << "' y='16' class='t'>" << esc(title) << "</text>";
   os << "<rect x='" << L << "' y='" << T << "' width='" << W - L - R << "' height='" << H - T - B
      << "' fill='none' stroke='#444'/>";
+  os.precision(3);  // tick labels: three significant digits
   for (int i = 0; i <= 4; ++i) {
     const double xv = x0 + i * (x1 - x0) / 4, yv = y0 + i * (y1 - y0) / 4;
     os << "<text x='" << X(xv) << "' y='" << H - B + 14 << "' class='k' text-anchor='middle'>" << xv
@@ -105,6 +106,7 @@ std::string svg_plot(const std::string& title, const std::string& xlabel, const 
      << esc(xlabel) << "</text>";
   os << "<text x='12' y='" << (T + H - B) / 2 << "' class='k' transform='rotate(-90 12 "
      << (T + H - B) / 2 << ")' text-anchor='middle'>" << esc(ylabel) << "</text>";
+  os.precision(5);
   for (double l : limits) {
     os << "<line x1='" << L << "' x2='" << W - R << "' y1='" << Y(l) << "' y2='" << Y(l)
        << "' stroke='#000' stroke-dasharray='6 4'/>";

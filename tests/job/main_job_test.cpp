@@ -139,5 +139,47 @@ TEST_F(MainJob, FailingConditionIsAFailNotACrash) {
   EXPECT_TRUE(fs::exists(dir_ / "report" / "report.html"));
 }
 
+// The page renders: headless Chromium (installed by scripts/setup) prints report.html to PDF, and
+// pdftoppm finds pages whose first one is not blank (some pixel darker than near-white).
+TEST_F(MainJob, HeadlessChromiumPrintsTheReportToANonBlankPdf) {
+  run();
+  const fs::path html = dir_ / "report" / "report.html", pdf = dir_ / "report.pdf";
+  ASSERT_EQ(std::system("command -v chromium >/dev/null"), 0)
+      << "chromium is missing: run scripts/setup (it installs chromium and poppler-utils)";
+  const std::string print =
+      "timeout 180 chromium --headless=new --no-sandbox --disable-gpu "
+      "--no-pdf-header-footer --user-data-dir=" +
+      (dir_ / "chromium").string() + " --print-to-pdf=" + pdf.string() + " file://" +
+      html.string() + " >/dev/null 2>&1";
+  ASSERT_EQ(std::system(print.c_str()), 0);
+  ASSERT_TRUE(fs::exists(pdf));
+  const std::string info = "pdfinfo " + pdf.string() + " > " + (dir_ / "info.txt").string();
+  ASSERT_EQ(std::system(info.c_str()), 0);
+  const std::string text = slurp(dir_ / "info.txt");
+  const std::size_t at = text.find("Pages:");
+  ASSERT_NE(at, std::string::npos) << text;
+  EXPECT_GT(std::stoi(text.substr(at + 6)), 1);  // more than one page: the whole report
+  // Page 1 as a binary greyscale PGM (P5): header "P5\n<w> <h>\n255\n", then the pixels.
+  const std::string raster =
+      "pdftoppm -f 1 -l 1 -r 40 -gray " + pdf.string() + " " + (dir_ / "page").string();
+  ASSERT_EQ(std::system(raster.c_str()), 0);
+  fs::path pgm;
+  for (const auto& e : fs::directory_iterator(dir_)) {
+    if (e.path().extension() == ".pgm") pgm = e.path();
+  }
+  ASSERT_FALSE(pgm.empty());
+  std::ifstream in(pgm, std::ios::binary);
+  std::string magic;
+  int w = 0, h = 0, maxv = 0;
+  in >> magic >> w >> h >> maxv;
+  in.get();
+  ASSERT_EQ(magic, "P5");
+  std::string pixels(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), '\0');
+  in.read(pixels.data(), static_cast<std::streamsize>(pixels.size()));
+  const long dark = std::count_if(pixels.begin(), pixels.end(),
+                                  [](char c) { return static_cast<unsigned char>(c) < 128; });
+  EXPECT_GT(dark, static_cast<long>(pixels.size()) / 200) << "page 1 looks blank";
+}
+
 }  // namespace
 }  // namespace l1andi::job
