@@ -37,9 +37,16 @@ std::string fmt(const nlohmann::json& v, int digits = 4) {
   if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
   if (v.is_string()) return esc(v.get<std::string>());
   if (!v.is_number()) return esc(v.dump());
+  if (v.is_number_integer()) return v.dump();
+  const double x = v.get<double>();
   std::ostringstream os;
-  os.precision(digits);
-  os << v.get<double>();
+  if (std::abs(x) >= 1e4 && std::abs(x) < 1e15 && x == std::round(x)) {
+    os << std::fixed;
+    os.precision(0);  // whole numbers (masses, seeds) in full
+  } else {
+    os.precision(digits);
+  }
+  os << x;
   return os.str();
 }
 
