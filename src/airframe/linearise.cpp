@@ -24,6 +24,26 @@ double input_value(const Controls& u, int k) {
   return k < 3 ? u.surfaces_rad(k) : u.throttles(k - 3);
 }
 
+// The Cholesky factor of J, memoised per thread on the exact J: the sampled controller asks for
+// the same nominal J at every sample, and the comparison of 9 numbers is cheaper than the
+// factorisation. The solves are unchanged (bit-identical f1, G1: the tuner's tests compare sim
+// objectives exactly, and a product with J⁻¹ would move them by rounding).
+const Eigen::LLT<Mat3>& inertia_factor(const Mat3& J) {
+  struct Memo {
+    Mat3 J = Mat3::Zero();
+    Eigen::LLT<Mat3> llt;
+    bool valid = false;
+  };
+  thread_local Memo memo;
+  if (!(memo.valid && (J.array() == memo.J.array()).all())) {
+    memo.valid = false;
+    memo.llt.compute(J);
+    memo.J = J;
+    memo.valid = true;
+  }
+  return memo.llt;
+}
+
 }  // namespace
 
 RateDynamics nominal_rate_dynamics(const AirframeModel& model, const MassProperties& nominal,
@@ -46,7 +66,7 @@ RateDynamics nominal_rate_dynamics(const AirframeModel& model, const MassPropert
                   M;
     }
     const Vec3 w = x.segment<3>(state_index::p);
-    const Eigen::LLT<Mat3> J(m.J_cg);
+    const Eigen::LLT<Mat3>& J = inertia_factor(m.J_cg);
     rd.G1 = J.solve(dM);
     rd.f1 = J.solve(Vec3(M - w.cross(Vec3(m.J_cg * w)))) - rd.G1 * u.surfaces_rad;
     return rd;

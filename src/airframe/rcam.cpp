@@ -10,11 +10,10 @@
 // (ISA) instead of 1.225 kg/m³; a0 and the thrust gain are options; the AC-to-O transfer has a
 // "consistent" and a "public" form (§1.6, doubt R1).
 //
-// forces_moments uses fixed-size Eigen types only (no heap allocation); the throttle vector is
-// only read.
+// forces_moments uses scalars and fixed-size Eigen types only (no heap allocation); the throttle
+// vector is only read.
 #include "l1andi/airframe/rcam.hpp"
 
-#include <Eigen/Geometry>
 #include <cmath>
 #include <iomanip>
 #include <numbers>
@@ -69,9 +68,8 @@ constexpr double kCnBetaDegScale = 180.0 / (15.0 * std::numbers::pi);  // Cn_β 
 // below 1e-140 N, far under any resolution.
 constexpr double kMinAirspeed_m_s = 1e-150;
 
-// Constant vectors and matrices are constexpr arrays, viewed through Eigen::Map where used:
-// constant initialisation (no static-initialisation order question), nothing copied per call.
-using RowMajorMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+// Constant vectors and matrices are constexpr arrays (row-major for the matrices): constant
+// initialisation (no static-initialisation order question), nothing copied per call.
 
 // §1.6 ∂C_M/∂x without its factor c̄/V_a: rows [Cl, Cm, Cn], columns [p, q, r]; the (Cm, q) entry
 // is −4.03 S_t l_t²/(S c̄²) = −14.0064.
@@ -99,8 +97,6 @@ constexpr double kAcRelativeToO_data[3] = {kXcg_m - kXac_m, kYac_m - kYcg_m, kZc
 constexpr double kEngine1Arm_data[3] = {kXcg_m - kXapt_m, kYapt1_m - kYcg_m, kZcg_m - kZapt_m};
 constexpr double kEngine2Arm_data[3] = {kXcg_m - kXapt_m, kYapt2_m - kYcg_m, kZcg_m - kZapt_m};
 
-using ConstMat3Map = Eigen::Map<const RowMajorMat3>;
-using ConstVec3Map = Eigen::Map<const Vec3>;
 
 std::string number(double value) {
   std::ostringstream os;
@@ -108,15 +104,59 @@ std::string number(double value) {
   return os.str();
 }
 
-// Aerodynamic force (body axes, N) and moment about O (N m), §1.5-§1.6. Requires V_a ≥
-// kMinAirspeed_m_s (or NaN, which propagates).
-ForcesMoments aerodynamics(const StateVector& x, const Vec3& surfaces_rad, const AirAngles& ad,
-                           const RcamOptions& options) {
+// Air data of O (air_angles() of airframe_model.hpp) with cos α and sin α, memoised per thread
+// on the exact (u, v, w): the controller's nominal model evaluates the forces at one state for the
+// base and each unit surface deflection, and the first Runge-Kutta stage at the same state again,
+// so the square roots, atan2 and asin are reused (bit-identical: a pure function of u, v, w; the
+// density-dependent q̄ is recomputed each call with air_angles()'s formula). NaN never matches.
+struct AirAngleTrig {
+  AirAngles ad;
+  double cos_alpha = 1.0, sin_alpha = 0.0;
+};
+const AirAngleTrig& air_angles_with_trig(const StateVector& x, const AirData& air) {
+  struct Memo {
+    double u = 0.0, v = 0.0, w = 0.0;
+    bool valid = false;
+    AirAngleTrig value;
+  };
+  thread_local Memo memo;
+  const double u = x(state_index::u), v = x(state_index::v), w = x(state_index::w);
+  if (!(memo.valid && u == memo.u && v == memo.v && w == memo.w)) {
+    memo.valid = false;
+    AirAngleTrig& t = memo.value;
+    t.ad = air_angles(x, air);
+    // cos α, sin α without trigonometry: α = atan2(w, u), so cos α = u/√(u² + w²) and
+    // sin α = w/√(u² + w²) (equal to std::cos/std::sin of the rounded α within an ulp or two).
+    // At u = w = 0 (α = 0 or ±π by atan2's signed zeros) and for NaN the functions decide.
+    const double Va_xz_m_s = std::sqrt(u * u + w * w);  // V_a cos β
+    if (Va_xz_m_s > 0.0) {
+      t.cos_alpha = u / Va_xz_m_s;
+      t.sin_alpha = w / Va_xz_m_s;
+    } else {
+      t.cos_alpha = std::cos(t.ad.alpha_rad);
+      t.sin_alpha = std::sin(t.ad.alpha_rad);
+    }
+    memo.u = u;
+    memo.v = v;
+    memo.w = w;
+    memo.valid = true;
+  }
+  memo.value.ad.dynamic_pressure_Pa =
+      0.5 * air.density_kg_m3 * memo.value.ad.airspeed_m_s * memo.value.ad.airspeed_m_s;
+  return memo.value;
+}
+
+// Aerodynamic force (body axes, N) and moment about O (N m), §1.5-§1.6, added to F and M.
+// Requires V_a ≥ kMinAirspeed_m_s (or NaN, which propagates). Scalar code: the result is written
+// once (no partial vector stores read back as pairs).
+void add_aerodynamics(const StateVector& x, const Vec3& surfaces_rad, const AirAngleTrig& at,
+                      const RcamOptions& options, double F[3], double M[3]) {
+  const AirAngles& ad = at.ad;
   const double Va_m_s = ad.airspeed_m_s, alpha_rad = ad.alpha_rad, beta_rad = ad.beta_rad;
   const double Q_Pa = ad.dynamic_pressure_Pa;
-  const Vec3 omega_rad_s = x.segment<3>(state_index::p);
-  const double q_rad_s = x(state_index::q);
-  const double dT_rad = surfaces_rad(1), dR_rad = surfaces_rad(2);
+  const double p_rad_s = x(state_index::p), q_rad_s = x(state_index::q),
+               r_rad_s = x(state_index::r);
+  const double dA_rad = surfaces_rad(0), dT_rad = surfaces_rad(1), dR_rad = surfaces_rad(2);
 
   // §1.5 Wing-body lift: CL_wb = n (α − α_L0) for α ≤ α_switch, else a3 α³ + a2 α² + a1 α + a0.
   const double CL_wb = alpha_rad <= kAlphaSwitch_rad
@@ -138,30 +178,43 @@ ForcesMoments aerodynamics(const StateVector& x, const Vec3& surfaces_rad, const
   // C_bs = [[cos α, 0, −sin α], [0, 1, 0], [sin α, 0, cos α]] (no β rotation in the public form).
   const double QS_N = Q_Pa * kWingArea_m2;
   const double Xs_N = -CD * QS_N, Ys_N = CY * QS_N, Zs_N = -CL * QS_N;
-  const double ca = std::cos(alpha_rad), sa = std::sin(alpha_rad);
-  const Vec3 F_A_N(ca * Xs_N - sa * Zs_N, Ys_N, sa * Xs_N + ca * Zs_N);
+  const double ca = at.cos_alpha, sa = at.sin_alpha;
+  const double FA[3] = {ca * Xs_N - sa * Zs_N, Ys_N, sa * Xs_N + ca * Zs_N};
 
   // §1.6 (TP-088-3 eq. 2.33) C_M,ac = η + (∂C_M/∂x)[p, q, r] + (∂C_M/∂u)[δA, δT, δR], with
   // η = [−1.4 β, −0.59 − 3.1 (S_t l_t/(S c̄))(α − ε), (1 − α·180/(15π)) β] and
-  // ∂C_M/∂x = (c̄/V_a)·kdCM_dx_data.
-  const Vec3 eta(kClbeta_per_rad * beta_rad,
-                 kCm0 + kCmTailAlpha_per_rad * (alpha_rad - epsilon_rad),
-                 (1.0 - alpha_rad * kCnBetaDegScale) * beta_rad);
-  const Vec3 CM_ac = eta + (kChord_m / Va_m_s) * (ConstMat3Map(kdCM_dx_data) * omega_rad_s) +
-                     ConstMat3Map(kdCM_du_data) * surfaces_rad;
+  // ∂C_M/∂x = (c̄/V_a)·kdCM_dx_data (the zero entries of both matrices are skipped: the same value for finite
+  // rates and surfaces; a non-finite one still makes the moment non-finite).
+  const double* dx = kdCM_dx_data;
+  const double* du = kdCM_du_data;
+  const double c_V = kChord_m / Va_m_s;
+  const double Cl = kClbeta_per_rad * beta_rad +
+                    c_V * (dx[0] * p_rad_s + dx[2] * r_rad_s) + (du[0] * dA_rad + du[2] * dR_rad);
+  const double Cm = (kCm0 + kCmTailAlpha_per_rad * (alpha_rad - epsilon_rad)) +
+                    c_V * (dx[4] * q_rad_s) + du[4] * dT_rad;
+  const double Cn = (1.0 - alpha_rad * kCnBetaDegScale) * beta_rad +
+                    c_V * (dx[6] * p_rad_s + dx[8] * r_rad_s) + du[8] * dR_rad;
 
   // §1.6 Dimensional moment about the AC, M_A,ac = C_M,ac Q S c̄, then the transfer to O.
-  const Vec3 M_ac_Nm = (QS_N * kChord_m) * CM_ac;
-  ForcesMoments fm;
-  fm.force_N = F_A_N;
+  const double QSc_Nm = QS_N * kChord_m;
+  double T[3];
   if (options.transfer == MomentTransfer::public_form) {
     // M_O = M_ac + F_A × (r_cg − r_ac)
-    fm.moment_O_Nm = M_ac_Nm + F_A_N.cross(ConstVec3Map(kPublicCgMinusAc_data));
+    const double* r = kPublicCgMinusAc_data;
+    T[0] = FA[1] * r[2] - FA[2] * r[1];
+    T[1] = FA[2] * r[0] - FA[0] * r[2];
+    T[2] = FA[0] * r[1] - FA[1] * r[0];
   } else {
     // M_O = M_ac + r_ac/O × F_A
-    fm.moment_O_Nm = M_ac_Nm + ConstVec3Map(kAcRelativeToO_data).cross(F_A_N);
+    const double* r = kAcRelativeToO_data;
+    T[0] = r[1] * FA[2] - r[2] * FA[1];
+    T[1] = r[2] * FA[0] - r[0] * FA[2];
+    T[2] = r[0] * FA[1] - r[1] * FA[0];
   }
-  return fm;
+  for (int i = 0; i < 3; ++i) F[i] += FA[i];
+  M[0] += QSc_Nm * Cl + T[0];
+  M[1] += QSc_Nm * Cm + T[1];
+  M[2] += QSc_Nm * Cn + T[2];
 }
 
 }  // namespace
@@ -210,17 +263,21 @@ ForcesMoments RcamModel::forces_moments(const StateVector& x, const Controls& u,
 
   // §1.5 air data. Below kMinAirspeed_m_s the aerodynamic terms vanish (their limit); NaN goes
   // through the computation so that a bad state shows as NaN, not as zero force.
-  const AirAngles ad = air_angles(x, air);
-  ForcesMoments fm;
-  if (!(ad.airspeed_m_s < kMinAirspeed_m_s)) fm = aerodynamics(x, u.surfaces_rad, ad, options_);
+  double F[3] = {0.0, 0.0, 0.0}, M[3] = {0.0, 0.0, 0.0};
+  const AirAngleTrig& at = air_angles_with_trig(x, air);
+  if (!(at.ad.airspeed_m_s < kMinAirspeed_m_s)) add_aerodynamics(x, u.surfaces_rad, at, options_, F, M);
 
   // §1.7 Engines: F_i = δth_i · thrust_per_throttle_N along body x at μ_i relative to O;
-  // M_E = Σ μ_i × F_i (for F_i = [F_i, 0, 0]: pitch μ_z F_i nose up, yaw −μ_y F_i).
-  const Vec3 F1_N(u.throttles(0) * options_.thrust_per_throttle_N, 0.0, 0.0);
-  const Vec3 F2_N(u.throttles(1) * options_.thrust_per_throttle_N, 0.0, 0.0);
-  fm.force_N += F1_N + F2_N;
-  fm.moment_O_Nm +=
-      ConstVec3Map(kEngine1Arm_data).cross(F1_N) + ConstVec3Map(kEngine2Arm_data).cross(F2_N);
+  // M_E = Σ μ_i × F_i; for F_i = [F_i, 0, 0], μ_i × F_i = [0, μ_z F_i, −μ_y F_i] (pitch nose up,
+  // yaw), the zero terms of the cross product dropped (exact).
+  const double F1_N = u.throttles(0) * options_.thrust_per_throttle_N;
+  const double F2_N = u.throttles(1) * options_.thrust_per_throttle_N;
+  const double* mu1 = kEngine1Arm_data;
+  const double* mu2 = kEngine2Arm_data;
+  ForcesMoments fm;
+  fm.force_N = Vec3(F[0] + (F1_N + F2_N), F[1], F[2]);
+  fm.moment_O_Nm = Vec3(M[0], M[1] + (mu1[2] * F1_N + mu2[2] * F2_N),
+                        M[2] + (-(mu1[1] * F1_N) + -(mu2[1] * F2_N)));
   return fm;
 }
 

@@ -11,11 +11,12 @@
 //   second row:  (J_O − m[Δr]×(m I)⁻¹(−m[Δr]×)) ω̇ = b_M − m[Δr]× b_F/m
 //            ⇔  (J_O + m[Δr]×[Δr]×) ω̇ = b_M − Δr × b_F.                             (ii)
 // With [Δr]×[Δr]× = Δr Δrᵀ − |Δr|² I and J_O = J_cg + m(|Δr|² I − Δr Δrᵀ), the Schur complement
-// J_O + m[Δr]×[Δr]× is exactly J_cg. So each evaluation costs one 3×3 SPD solve with J_cg (a
-// fixed-size Cholesky, no heap) instead of a 6×6 factorisation, and v̇ follows from (i).
-// (Physically, b_M − Δr×b_F = M_O − Δr×F − ω×(J_cg ω) = M_cg − ω×(J_cg ω): Euler's equation about
-// the CG, where gravity has no moment. The code keeps the header's right-hand sides literally;
-// the tests check this identity against the CG-form equations.)
+// J_O + m[Δr]×[Δr]× is exactly J_cg. So each evaluation costs one product with a memoised J_cg⁻¹
+// instead of a 6×6 factorisation, and v̇ follows from (i).
+// Physically, b_M − Δr×b_F = M_O − Δr×F − ω×(J_cg ω) = M_cg − ω×(J_cg ω): Euler's equation about
+// the CG, where gravity has no moment. The code evaluates this exactly simplified right-hand side
+// (the terms that cancel are large after a CG shift); the tests check the result against both the
+// literal coupled 6×6 system and the CG-form equations.
 #include "l1andi/airframe/rigid_body.hpp"
 
 #include <Eigen/Cholesky>
@@ -38,21 +39,25 @@ constexpr const char* kStateNames[12] = {"u_m_s",   "v_m_s",   "w_m_s",   "p_rad
 // so a larger asymmetry would be silently ignored.
 constexpr double kSymmetryTolerance = 1e-12;
 
-// Misuse checks (cheap: about 30 comparisons, no allocation on the success path).
-void validate(const MassProperties& mass) {
+// Misuse checks of the scalar and the offset (cheap: four comparisons). The checks of J_cg
+// (finite, symmetric, positive definite) run in inverse_inertia() only when J_cg differs from the
+// last one that passed them; the order of the checks, hence which error a multiply bad input
+// reports, is the same as checking everything every call.
+void validate_mass(const MassProperties& mass) {
   if (!(std::isfinite(mass.mass_kg) && mass.mass_kg > 0.0)) {
     std::ostringstream os;
     os << "mass_kg = " << mass.mass_kg << " must be finite and > 0";
     throw Error("mass_kg", os.str());
   }
-  if (!mass.J_cg.allFinite()) {
-    throw Error("J_cg", "inertia tensor J_cg has a non-finite entry");
-  }
+}
+void validate_offset(const MassProperties& mass) {
   if (!mass.cg_offset_m.allFinite()) {
     throw Error("cg_offset_m", "CG offset cg_offset_m has a non-finite entry");
   }
-  const double scale = mass.J_cg.cwiseAbs().maxCoeff();
-  const double asym = (mass.J_cg - mass.J_cg.transpose()).cwiseAbs().maxCoeff();
+}
+void validate_symmetry(const Mat3& J_cg) {
+  const double scale = J_cg.cwiseAbs().maxCoeff();
+  const double asym = (J_cg - J_cg.transpose()).cwiseAbs().maxCoeff();
   if (asym > kSymmetryTolerance * scale) {
     std::ostringstream os;
     os << "inertia tensor J_cg is not symmetric (max |J - J^T| = " << asym << " kg m^2, "
@@ -71,23 +76,52 @@ Mat3 rotation_321(double sf, double cf, double st, double ct, double ss, double 
   return R;
 }
 
-// The Cholesky factor of J_cg, memoised per thread: a simulation evaluates the derivative with the
-// same J_cg millions of times (the comparison of 9 numbers is cheaper than the factorisation;
-// thread_local keeps it safe for parallel campaigns; any other J_cg is factorised afresh).
-const Eigen::LLT<Mat3>& factor_inertia(const Mat3& J_cg) {
-  thread_local Mat3 last = Mat3::Zero();
-  thread_local bool valid = false;
-  thread_local Eigen::LLT<Mat3> llt;
-  if (!valid || !(J_cg.array() == last.array()).all()) {
-    valid = false;
-    llt.compute(J_cg);
-    if (llt.info() != Eigen::Success) {
-      throw Error("J_cg", "inertia tensor J_cg is not positive definite");
-    }
-    last = J_cg;
-    valid = true;
+// J_cg⁻¹, memoised per thread with the J_cg it belongs to: a simulation evaluates the derivative
+// with the same J_cg millions of times (the comparison of 9 numbers is far cheaper than the
+// checks and the factorisation; thread_local keeps it safe for parallel campaigns). The inverse
+// comes from the Cholesky factor (J_cg is SPD), so a product replaces the two triangular solves
+// per call; the difference is rounding (a few ulp of ω̇).
+struct InertiaMemo {
+  Mat3 J = Mat3::Zero();
+  Mat3 J_inv = Mat3::Zero();
+  bool valid = false;
+};
+InertiaMemo& inertia_memo() {
+  thread_local InertiaMemo memo;
+  return memo;
+}
+bool inertia_is_memoised(const Mat3& J_cg) {
+  const InertiaMemo& memo = inertia_memo();
+  return memo.valid && (J_cg.array() == memo.J.array()).all();
+}
+void validate_finite_inertia(const Mat3& J_cg) {
+  if (!J_cg.allFinite()) {
+    throw Error("J_cg", "inertia tensor J_cg has a non-finite entry");
   }
-  return llt;
+}
+// Symmetry and positive definiteness of a J_cg not yet memoised; memoises it and its inverse.
+void memoise_inertia(const Mat3& J_cg) {
+  validate_symmetry(J_cg);
+  InertiaMemo& memo = inertia_memo();
+  memo.valid = false;
+  const Eigen::LLT<Mat3> llt(J_cg);
+  if (llt.info() != Eigen::Success) {
+    throw Error("J_cg", "inertia tensor J_cg is not positive definite");
+  }
+  memo.J_inv = llt.solve(Mat3::Identity());
+  memo.J = J_cg;
+  memo.valid = true;
+}
+
+// All checks of the mass properties, in the order mass, J_cg finite, Δr finite, J_cg symmetric
+// and positive definite; returns J_cg⁻¹.
+const Mat3& checked_inverse_inertia(const MassProperties& mass) {
+  validate_mass(mass);
+  const bool memoised = inertia_is_memoised(mass.J_cg);
+  if (!memoised) validate_finite_inertia(mass.J_cg);
+  validate_offset(mass);
+  if (!memoised) memoise_inertia(mass.J_cg);
+  return inertia_memo().J_inv;
 }
 
 }  // namespace
@@ -123,7 +157,7 @@ Mat3 body_to_ned(double phi, double theta, double psi) {
 StateVector rigid_body_derivative(const StateVector& x, const MassProperties& mass,
                                   const ForcesMoments& fm, double g) {
   namespace si = state_index;
-  validate(mass);
+  const Mat3& J_cg_inv = checked_inverse_inertia(mass);
 
   const double m = mass.mass_kg;
   const Vec3& dr = mass.cg_offset_m;
@@ -132,37 +166,39 @@ StateVector rigid_body_derivative(const StateVector& x, const MassProperties& ma
   const double sf = std::sin(x(si::phi)), cf = std::cos(x(si::phi));
   const double st = std::sin(x(si::theta)), ct = std::cos(x(si::theta));
   const double ss = std::sin(x(si::psi)), cs = std::cos(x(si::psi));
-  const Mat3 R_NB = rotation_321(sf, cf, st, ct, ss, cs);
 
-  // m g_b = m R_NBᵀ [0, 0, g] = m g × (third row of R_NB), as gravity_body().
-  const Vec3 mg_b = (m * g) * R_NB.row(2).transpose();
+  // g_b = R_NBᵀ [0, 0, g] = g × (third row of R_NB), as gravity_body().
+  const Vec3 g_b = g * Vec3(-st, sf * ct, cf * ct);
   const Vec3 w_x_v = w.cross(v);
-  const Mat3 J_O = mass.J_O();
 
-  // Right-hand sides of the coupled system (57)/(60b) and (58)/(60a), NOTES §6.
-  const Vec3 b_F = fm.force_N + mg_b - m * w_x_v - m * w.cross(w.cross(dr));
-  const Vec3 b_M = fm.moment_O_Nm + dr.cross(mg_b) - w.cross(J_O * w) - m * dr.cross(w_x_v);
-
-  // Exact block elimination: Schur complement of m I is J_cg (see the top of this file).
-  const Eigen::LLT<Mat3>& J_cg_llt = factor_inertia(mass.J_cg);
-  const Vec3 w_dot = J_cg_llt.solve(b_M - dr.cross(b_F));  // (ii)
-  const Vec3 v_dot = b_F / m + dr.cross(w_dot);            // (i)
+  // (ii) with its right-hand side simplified exactly (see the top of this file):
+  //   b_M − Δr×b_F = M_O − Δr×F − ω×(J_cg ω),
+  // since ω×(J_O ω) = ω×(J_cg ω) − m(Δr·ω) ω×Δr and Δr×(m ω×(ω×Δr)) = −m(Δr·ω) ω×Δr cancel,
+  // as do the gravity moments Δr×m g_b. Besides saving J_O and five cross products, this avoids
+  // the cancellation of those large terms (Δr×m g_b ≈ 4·10⁵ N m after the CG shift).
+  const Vec3 w_dot = J_cg_inv * Vec3(fm.moment_O_Nm - dr.cross(fm.force_N) - w.cross(mass.J_cg * w));
+  // (i): v̇ = b_F/m + Δr×ω̇ with b_F/m = F/m + g_b − ω×v − ω×(ω×Δr).
+  const Vec3 v_dot = fm.force_N / m + g_b - w_x_v - w.cross(w.cross(dr)) + dr.cross(w_dot);
 
   // Euler kinematics (3-2-1); singular at cos θ = 0 (the result is then ±Inf/NaN, not a throw).
   const double q_s_r_c = w.y() * sf + w.z() * cf;
+  const double sec_t = 1.0 / ct;
 
-  // Navigation: [ṅ, ė, ḋ] = R_NB v (velocity of O, not of the CG), altitude rate = −ḋ.
-  const Vec3 ned_dot = R_NB * v;
+  // Navigation: [ṅ, ė, ḋ] = R_NB v (velocity of O, not of the CG), altitude rate = −ḋ, as
+  // R_z(ψ) (R_y(θ) R_x(φ) v): ψ enters only the north and east rows.
+  const double v_rolled_z = sf * v.y() + cf * v.z();  // z of R_x(φ) v
+  const double a = ct * v.x() + st * v_rolled_z;      // x of R_y(θ) R_x(φ) v
+  const double b = cf * v.y() - sf * v.z();           // y of R_x(φ) v
 
   StateVector xdot;
   xdot.segment<3>(si::u) = v_dot;
   xdot.segment<3>(si::p) = w_dot;
-  xdot(si::phi) = w.x() + q_s_r_c * (st / ct);
+  xdot(si::phi) = w.x() + q_s_r_c * st * sec_t;
   xdot(si::theta) = w.y() * cf - w.z() * sf;
-  xdot(si::psi) = q_s_r_c / ct;
-  xdot(si::north) = ned_dot.x();
-  xdot(si::east) = ned_dot.y();
-  xdot(si::altitude) = -ned_dot.z();
+  xdot(si::psi) = q_s_r_c * sec_t;
+  xdot(si::north) = cs * a - ss * b;
+  xdot(si::east) = ss * a + cs * b;
+  xdot(si::altitude) = st * v.x() - ct * v_rolled_z;
   return xdot;
 }
 
