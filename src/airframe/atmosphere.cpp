@@ -35,7 +35,16 @@ AirData isa_troposphere(double altitude_m) {
        << kIsaMaxAltitude_m << "] m" << (std::isfinite(altitude_m) ? "" : " (not finite)");
     throw Error("altitude_m", os.str());
   }
-  AirData air;
+  // Memoised per thread on the exact altitude (a pure function): the controller's nominal model
+  // and the first Runge-Kutta stage of a sample ask for the same altitude.
+  struct Memo {
+    AirData air;
+    bool valid = false;
+  };
+  thread_local Memo memo;
+  if (memo.valid && memo.air.altitude_m == altitude_m) return memo.air;
+  memo.valid = false;
+  AirData& air = memo.air;
   air.altitude_m = altitude_m;
   air.temperature_K = kSeaLevelTemperature_K - kLapseRate_K_m * altitude_m;
   // θ^n as exp(n ln θ): the same value as std::pow to within about 1 ulp here (ln θ ∈ [−0.29,
@@ -45,6 +54,7 @@ AirData isa_troposphere(double altitude_m) {
   air.pressure_Pa = kSeaLevelPressure_Pa * std::exp(kPressureExponent * std::log(theta));
   air.density_kg_m3 = air.pressure_Pa / (kGasConstant_J_kgK * air.temperature_K);
   air.speed_of_sound_m_s = std::sqrt(kHeatCapacityRatio * kGasConstant_J_kgK * air.temperature_K);
+  memo.valid = true;
   return air;
 }
 

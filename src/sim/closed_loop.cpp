@@ -54,7 +54,7 @@ Vec3 attitude_of(const airframe::StateVector& x) {
 }
 
 Simulator::Simulator(const ClosedLoopSetup& setup, const SimConfig& c)
-    : setup_(setup), config_(c), controller_(setup.rate), main_(setup.outer) {
+    : plant_mass_(setup.mass), setup_(setup), config_(c), controller_(setup.rate), main_(setup.outer) {
   if (setup.model == nullptr) throw Error("sim", "the closed loop needs an airframe model");
   if (!(c.plant_dt_s > 0.0) || !(c.controller_dt_s > 0.0) || !(c.duration_s > 0.0)) {
     throw Error("sim", "simulation steps and duration must be > 0");
@@ -117,10 +117,10 @@ Vec3 Simulator::cg_at(double t) const {
 }
 
 Vec Simulator::plant_derivative(double t, const Vec& z, const Vec& cmd) const {
-  airframe::MassProperties m = setup_.mass;
-  m.cg_offset_m = cg_at(t);
+  plant_mass_.cg_offset_m = cg_at(t);
   Vec dz(12 + nc_);
-  dz.head<12>() = airframe::plant_derivative(*setup_.model, m, z.head<12>(), controls(z, cmd));
+  dz.head<12>() =
+      airframe::plant_derivative(*setup_.model, plant_mass_, z.head<12>(), controls(z, cmd));
   if (config_.ideal_actuators) {
     dz.tail(nc_).setZero();
   } else {

@@ -69,6 +69,9 @@ class Simulator {
   /// Measurement noise of channel c at controller sample k (0 without noise).
   double noise(long k, int c, double sd) const;
 
+  /// The plant's mass properties with the CG offset of the last plant_derivative call (scratch,
+  /// so that a derivative does not copy MassProperties).
+  mutable airframe::MassProperties plant_mass_;
   const ClosedLoopSetup& setup_;
   const SimConfig& config_;
   control::RateController controller_;
