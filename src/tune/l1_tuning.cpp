@@ -468,6 +468,16 @@ TuneResult tune(const TuningSpec& spec, const std::vector<EnvelopePoint>& points
       set_mixed(res.after);
       set_mixed(*res.bound_optimal);
     }
+    // The stage never returns a worse point than its start: the start passes through the
+    // parameterisation (a change of about one ulp), so the two are compared and the better kept.
+    auto stage_value = [&](const TuningFigures& f) {
+      return spec.objective == Objective::sim ? f.sim->value : f.mixed.value_or(kInf);
+    };
+    if (!(res.after.max_normalised_violation() <= 0.0) ||
+        stage_value(res.after) > stage_value(*res.bound_optimal)) {
+      res.after = *res.bound_optimal;
+      tuned = res.after.gains;
+    }
   }
   res.evaluations = static_cast<int>(res.history.size());
   auto chosen = [&](const TuningFigures& f) {
