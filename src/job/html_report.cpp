@@ -290,7 +290,7 @@ std::string render_html(const nlohmann::json& r, const nlohmann::json& traces) {
       << fmt(set.at("paper_figures")) << "</h3><p>" << fmt(set.at("description")) << "</p>";
     h << "<table><tr><th>controller</th><th>status</th><th>p peak</th><th>q peak</th>"
          "<th>r peak</th><th>α peak</th><th>φ peak</th><th>energy &gt; 5 Hz</th>"
-         "<th>‖x̂ − x‖ / (35)</th><th>‖x_ref − x‖</th><th>least ζ</th></tr>\n";
+         "<th>‖x̂ − x‖ / (35)</th><th>‖x_ref − x‖ / (42)</th><th>least ζ</th></tr>\n";
     for (const nlohmann::json& run : sc.at("runs")) {
       const nlohmann::json& m = run.at("metrics");
       h << "<tr><td>" << fmt(run.at("controller")) << "</td><td>" << fmt(run.at("status"))
@@ -300,7 +300,8 @@ std::string render_html(const nlohmann::json& r, const nlohmann::json& traces) {
       }
       h << "<td>" << fmt(m.at("surface_rate_energy_above_5hz")) << "</td><td>"
         << fmt(m.at("max_prediction_error")) << " / " << fmt(m.at("bound35")) << "</td><td>"
-        << fmt(m.at("max_reference_deviation_x")) << "</td><td>"
+        << fmt(m.at("max_reference_deviation_x")) << " / "
+        << fmt(run.value("bound42_x_deg_s", nlohmann::json())) << "</td><td>"
         << fmt(run.at("closed_loop_min_damping")) << "</td></tr>\n";
     }
     h << "</table><p>Errors after " << fmt(set.at("metrics_event_s"))

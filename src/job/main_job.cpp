@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <Eigen/Eigenvalues>
+#include <boost/version.hpp>
 #include <chrono>
 #include <ctime>
 #include <filesystem>
@@ -69,7 +70,8 @@ nlohmann::json traceability(const MainJobOptions& o, const design::Design& d, in
                         std::to_string(EIGEN_MINOR_VERSION)},
           {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
                                 std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
-                                std::to_string(NLOHMANN_JSON_VERSION_PATCH)}}},
+                                std::to_string(NLOHMANN_JSON_VERSION_PATCH)},
+          {"boost", BOOST_LIB_VERSION}}},
         {"command_line", o.command_line}, {"design_file", o.design_path},
         {"design_sha256", sha256_hex(slurp(o.design_path))}, {"design_resolved", d.document},
         {"rng", "Philox4x32-10 (Random123), key = campaign seed, counter = (index, purpose, run)"},
@@ -244,6 +246,13 @@ nlohmann::json run_main_job(const MainJobOptions& o) {
   report["flown_gains"] = flown_gains;
 
   nlohmann::json scenarios = nlohmann::json::object(), traces = nlohmann::json::object();
+  const nlohmann::json& flown_l1 =
+      report.contains("l1_design_tuned") ? report["l1_design_tuned"] : report["l1_design"];
+  std::optional<double> bound42_x_deg_s;
+  if (flown_l1.contains("worst_point_analysis") &&
+      flown_l1["worst_point_analysis"].value("bound42_x", nlohmann::json()).is_number()) {
+    bound42_x_deg_s = flown_l1["worst_point_analysis"]["bound42_x"].get<double>() * kRadToDeg;
+  }
   const app::PreparedDesign prepared = app::prepare(flown);
   for (const design::ScenarioSpec& s : flown.scenarios) {
     stage("scenario " + s.name);
@@ -255,6 +264,11 @@ nlohmann::json run_main_job(const MainJobOptions& o) {
       if (m.at("bound35").is_number() && m.at("max_prediction_error").is_number()) {
         j["bound35_ratio"] =
             m.at("max_prediction_error").get<double>() / m.at("bound35").get<double>();
+      }
+      // (42): ‖x_ref − x‖∞ ≤ γ1/√Γ at the worst envelope point of the flown gains (deg/s here).
+      if (bound42_x_deg_s && m.at("max_reference_deviation_x").is_number()) {
+        j["bound42_x_deg_s"] = *bound42_x_deg_s;
+        j["bound42_ratio"] = m.at("max_reference_deviation_x").get<double>() / *bound42_x_deg_s;
       }
       runs.push_back(j);
       tr[control::to_string(k)] = trace_json(run.result);

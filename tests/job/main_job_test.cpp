@@ -111,6 +111,19 @@ TEST_F(MainJob, ReportValidatesAgainstItsSchemaAndTheHtmlIsSelfContainedAndConsi
     EXPECT_NE(html.find("<td class='" + verdict + "'>" + verdict + "</td>", at), std::string::npos)
         << id;
   }
+  // Each bound next to the simulated quantity it bounds: (35) against ‖x̂ − x‖∞ for every adaptive
+  // run, (42) against the reference system for L1-ANDI in scenario (a); both hold (ratio < 1).
+  const nlohmann::json& a = r.at("scenarios").at("cg_shift_wings_level").at("runs");
+  bool checked42 = false;
+  for (const nlohmann::json& run : a) {
+    if (run.at("controller") == "ndi") continue;
+    EXPECT_LT(run.at("bound35_ratio").get<double>(), 1.0) << run.at("controller");
+    if (run.at("controller") == "l1andi") {
+      EXPECT_LT(run.at("bound42_ratio").get<double>(), 1.0);
+      checked42 = true;
+    }
+  }
+  EXPECT_TRUE(checked42);
   // One plot per series group of each scenario, plus the bound-(35) plots.
   EXPECT_GE(std::count(html.begin(), html.end(), '\n'), 50);
   std::size_t svgs = 0;
