@@ -15,9 +15,7 @@ namespace l1andi::cli {
 namespace {
 
 design::Design load(const std::string& path, const std::vector<std::string>& sets) {
-  std::vector<design::Override> overrides;
-  for (const std::string& s : sets) overrides.push_back(design::parse_override(s));
-  design::Design d = design::read_design(path, overrides);
+  design::Design d = design::read_design(path, design::parse_overrides(sets));
   if (!d.campaign)
     throw design::InputError(path, "/campaign", "the design has no campaign section");
   return d;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "campaign_command.hpp"
 #include "l1andi/airframe/linearise.hpp"
 #include "l1andi/airframe/trim.hpp"
 #include "l1andi/analysis/l1_design.hpp"
@@ -20,7 +21,6 @@
 #include "l1andi/lti/hinf_norm.hpp"
 #include "l1andi/lti/l1_norm.hpp"
 #include "l1andi/report/json_results.hpp"
-#include "campaign_command.hpp"
 #include "run_command.hpp"
 #include "simulate_command.hpp"
 #include "tune_command.hpp"
@@ -115,8 +115,7 @@ struct TrimOptions {
 // design value (and names the design key in its message).
 std::vector<l1andi::design::Override> overrides_of(const TrimOptions& o) {
   using l1andi::design::Override;
-  std::vector<Override> out;
-  for (const std::string& s : o.sets) out.push_back(l1andi::design::parse_override(s));
+  std::vector<Override> out = l1andi::design::parse_overrides(o.sets);
   if (o.airspeed_m_s) out.push_back({"/flight_condition/airspeed_m_s", *o.airspeed_m_s});
   if (o.altitude_m) out.push_back({"/flight_condition/altitude_m", *o.altitude_m});
   if (o.gamma_deg) out.push_back({"/flight_condition/flight_path_deg", *o.gamma_deg});

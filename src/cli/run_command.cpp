@@ -29,7 +29,7 @@ CLI::App* add_run_command(CLI::App& app, RunOptions& o) {
 int run_main_job_cli(const RunOptions& o) {
   job::MainJobOptions m;
   m.design_path = o.design;
-  for (const std::string& s : o.sets) m.overrides.push_back(design::parse_override(s));
+  m.overrides = design::parse_overrides(o.sets);
   m.out_dir = o.output_dir;
   m.runs = o.runs;
   m.skip_tune = o.skip_tune;

@@ -73,9 +73,7 @@ CLI::App* add_simulate_command(CLI::App& app, SimulateOptions& o) {
 
 int run_simulate(const SimulateOptions& o) {
   if (o.campaign_run) return replay_campaign_run(o.design, o.sets, *o.campaign_run);
-  std::vector<design::Override> overrides;
-  for (const std::string& s : o.sets) overrides.push_back(design::parse_override(s));
-  const design::Design d = design::read_design(o.design, overrides);
+  const design::Design d = design::read_design(o.design, design::parse_overrides(o.sets));
   if (o.list) {
     nlohmann::json j = nlohmann::json::array();
     for (const design::ScenarioSpec& s : d.scenarios) {

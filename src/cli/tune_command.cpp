@@ -61,8 +61,7 @@ CLI::App* add_tune_command(CLI::App& app, TuneOptions& o) {
 }
 
 int run_tune(const TuneOptions& o) {
-  std::vector<design::Override> overrides;
-  for (const std::string& s : o.sets) overrides.push_back(design::parse_override(s));
+  std::vector<design::Override> overrides = design::parse_overrides(o.sets);
   // The flags are --set overrides, so that the schema checks them like any design value.
   if (!o.backend.empty()) overrides.push_back({"/tuning/backend", o.backend});
   if (!o.objective.empty()) overrides.push_back({"/tuning/objective", o.objective});

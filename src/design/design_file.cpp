@@ -136,6 +136,12 @@ void validate_design_document(const nlohmann::json& doc, const std::string& file
   throw InputError(file, tokens.empty() ? "/" : join_pointer(tokens), message);
 }
 
+std::vector<Override> parse_overrides(const std::vector<std::string>& texts) {
+  std::vector<Override> out;
+  for (const std::string& t : texts) out.push_back(parse_override(t));
+  return out;
+}
+
 Override parse_override(const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0) {

@@ -75,6 +75,8 @@ struct Override {
 };
 /// Throws InputError(file "--set", …) for a text without "=" or a malformed pointer.
 Override parse_override(const std::string& text);
+/// parse_override of each text, in order.
+std::vector<Override> parse_overrides(const std::vector<std::string>& texts);
 
 /// Reads, overrides, validates and types a design file; every error is an InputError naming the
 /// file and the JSON pointer.
