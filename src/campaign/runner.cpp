@@ -18,6 +18,7 @@
 #include "l1andi/core/error.hpp"
 #include "l1andi/core/version.hpp"
 #include "l1andi/design/json_input.hpp"
+#include "l1andi/design/tuning.hpp"
 #include "l1andi/report/json_results.hpp"
 #include "l1andi/report/simulation_results.hpp"
 
@@ -30,17 +31,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::optional<double> value_of(const Case& k, Parameter p) {
   return k.value[static_cast<std::size_t>(p)];
-}
-
-std::string fnv1a64(const std::string& bytes) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (unsigned char ch : bytes) {
-    h ^= ch;
-    h *= 1099511628211ull;
-  }
-  char out[17];
-  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
-  return out;
 }
 
 bool applies(const Requirement& r, control::ControllerKind k) {
@@ -231,7 +221,7 @@ nlohmann::json campaign_header(const design::Design& d, const CampaignSpec& c) {
   nlohmann::json kinds = nlohmann::json::array();
   for (control::ControllerKind k : campaign_controllers(d, c)) kinds.push_back(to_string(k));
   return {{"tool", std::string("l1andi ") + kVersion},
-          {"design_fnv1a64", fnv1a64(d.document.dump())},
+          {"design_fnv1a64", design::fnv1a64(d.document.dump())},
           {"seed", c.seed},
           {"runs", c.runs},
           {"scenario", c.scenario},

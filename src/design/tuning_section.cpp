@@ -150,18 +150,21 @@ TuningSetup tuning_setup(const Design& d) {
   return s;
 }
 
-std::string file_fnv1a64(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open the file for reading");
+std::string fnv1a64(const std::string& bytes) {
   std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64 offset basis
-  char c = 0;
-  while (in.get(c)) {
-    h ^= static_cast<unsigned char>(c);
+  for (unsigned char c : bytes) {
+    h ^= c;
     h *= 1099511628211ull;  // FNV prime
   }
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;
+}
+
+std::string file_fnv1a64(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open the file for reading");
+  return fnv1a64(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()));
 }
 
 nlohmann::json tuned_design_document(const Design& d, const tune::Gains& g, bool omega_searched,

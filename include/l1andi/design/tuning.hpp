@@ -37,7 +37,9 @@ struct Provenance {
   unsigned long seed = 0;
 };
 
-/// FNV-1a 64-bit hash of a file's bytes as 16 hex digits (InputError if unreadable).
+/// FNV-1a 64-bit hash of a byte string as 16 hex digits.
+std::string fnv1a64(const std::string& bytes);
+/// The same of a file's bytes (InputError if unreadable).
 std::string file_fnv1a64(const std::string& path);
 
 /// The design document with /controller/rate K_D, Gamma, Q_diag (and omega_rad_s when searched)
