@@ -52,11 +52,8 @@ sim::ClosedLoopSetup closed_loop_setup(const design::Design& d, const PreparedDe
 double bound35_rad_s(const control::RateControllerParams& p) {
   auto widths = [](const control::Box& b) { return (b.upper - b.lower).squaredNorm(); };
   const double Theta = widths(p.lambda_box) + widths(p.theta_box) + widths(p.sigma_box);
-  // P of A_mᵀP + PA_m = −Q for diagonal A_m = −diag(ω): P_ij = Q_ij/(ω_i + ω_j).
-  Eigen::Matrix3d P;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) P(i, j) = p.Q(i, j) / (p.omega_rad_s(i) + p.omega_rad_s(j));
-  }
+  // P of A_mᵀP + PA_m = −Q, as the controller's adaptive laws use it.
+  const Eigen::Matrix3d P = control::RateController(p).P();
   const double lambda_min_P = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(P).eigenvalues()(0);
   return std::sqrt(Theta / (lambda_min_P * p.Gamma));  // (35)
 }

@@ -11,17 +11,14 @@
 #include <numeric>
 
 #include "l1andi/design/json_input.hpp"
-#include "support/temp_dir.hpp"
+#include "support/cli.hpp"
 
 namespace l1andi::campaign {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
+using l1andi::testing::slurp;
 
 // ---- the sampler ------------------------------------------------------------------------------
 

@@ -14,17 +14,14 @@
 #include <valijson/validator.hpp>
 
 #include "l1andi/design/json_input.hpp"
-#include "support/temp_dir.hpp"
+#include "support/cli.hpp"
 
 namespace l1andi::job {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
+using l1andi::testing::slurp;
 
 TEST(Sha256, FipsTestVectors) {
   EXPECT_EQ(sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
