@@ -54,9 +54,7 @@ ChannelVector ActuatorSet::derivative(const ChannelVector& position,
                                         const ChannelVector& command) const {
   ChannelVector rate(position.size());
   for (Eigen::Index k = 0; k < position.size(); ++k) {
-    const ActuatorChannel& c = channels[static_cast<std::size_t>(k)];
-    const double target = std::clamp(command(k), c.min, c.max);
-    rate(k) = std::clamp(c.bandwidth_rad_s * (target - position(k)), -c.rate_limit, c.rate_limit);
+    rate(k) = channels[static_cast<std::size_t>(k)].rate(position(k), command(k));
   }
   return rate;
 }

@@ -24,54 +24,60 @@ double input_value(const Controls& u, int k) {
   return k < 3 ? u.surfaces_rad(k) : u.throttles(k - 3);
 }
 
-// The Cholesky factor of J, memoised per thread on the exact J: the sampled controller asks for
-// the same nominal J at every sample, and the comparison of 9 numbers is cheaper than the
-// factorisation. The solves are unchanged (bit-identical f1, G1: the tuner's tests compare sim
-// objectives exactly, and a product with J⁻¹ would move them by rounding).
-const Eigen::LLT<Mat3>& inertia_factor(const Mat3& J) {
+// J⁻¹ (from the Cholesky factor; J is SPD), memoised per thread on the exact J: the sampled
+// controller asks for the same nominal J at every sample, and the comparison of 9 numbers is
+// cheaper than the factorisation. A product with J⁻¹ replaces the triangular solves (a 3×3
+// right-hand side takes Eigen's general blocked solver); the difference is rounding.
+const Mat3& inverse_inertia(const Mat3& J) {
   struct Memo {
     Mat3 J = Mat3::Zero();
-    Eigen::LLT<Mat3> llt;
+    Mat3 J_inv = Mat3::Zero();
     bool valid = false;
   };
   thread_local Memo memo;
   if (!(memo.valid && (J.array() == memo.J.array()).all())) {
     memo.valid = false;
-    memo.llt.compute(J);
+    memo.J_inv = Eigen::LLT<Mat3>(J).solve(Mat3::Identity());
     memo.J = J;
     memo.valid = true;
   }
-  return memo.llt;
+  return memo.J_inv;
 }
 
 }  // namespace
 
 RateDynamics nominal_rate_dynamics(const AirframeModel& model, const MassProperties& nominal,
-                                   const StateVector& x, const Controls& u) {
-  MassProperties m = nominal;
-  m.cg_offset_m.setZero();
+                                   const StateVector& x, const Controls& u,
+                                   const ForcesMoments& fm, const AirData& air) {
   RateDynamics rd;
   if (model.moments_affine_in_surfaces()) {
     // With Δr = 0 the rotational equation (58) decouples: ω̇ = J⁻¹(M_O − ω×(Jω)), J = J_cg. For a
-    // model whose moment is affine in the surfaces, G1 = J⁻¹ ∂M/∂δ follows exactly from one
-    // unit-deflection difference per surface (a model property, not an approximation), and
-    // f1 = ω̇ − G1 δ. Aerodynamics only: one atmosphere, one factorisation of J (the sampled
-    // controller calls this every sample).
-    const AirData air = isa_troposphere(x(state_index::altitude));
-    const Eigen::VectorXd no_engine_state(0);
-    const Vec3 M = model.forces_moments(x, u, air, no_engine_state).moment_O_Nm;
+    // model whose moment is affine in the surfaces, G1 = J⁻¹ ∂M/∂δ, with ∂M/∂δ in closed form
+    // when the model has it, else exactly from one unit-deflection difference per surface (a
+    // model property, not an approximation), and f1 = ω̇ − G1 δ. Aerodynamics only, and a
+    // memoised J⁻¹ (the sampled controller calls this every sample).
+    const Vec3& M = fm.moment_O_Nm;
     Mat3 dM;
-    for (int k = 0; k < 3; ++k) {
-      dM.col(k) = model.forces_moments(x, with_input(u, k, 1.0), air, no_engine_state).moment_O_Nm -
-                  M;
+    if (const std::optional<Mat3> analytic = model.surface_moment_jacobian(x, u, air)) {
+      dM = *analytic;
+    } else {
+      const Eigen::VectorXd no_engine_state(0);
+      for (int k = 0; k < 3; ++k) {
+        dM.col(k) =
+            model.forces_moments(x, with_input(u, k, 1.0), air, no_engine_state).moment_O_Nm - M;
+      }
     }
     const Vec3 w = x.segment<3>(state_index::p);
-    const Eigen::LLT<Mat3>& J = inertia_factor(m.J_cg);
-    rd.G1 = J.solve(dM);
-    rd.f1 = J.solve(Vec3(M - w.cross(Vec3(m.J_cg * w)))) - rd.G1 * u.surfaces_rad;
+    const Mat3& J = nominal.J_cg;
+    const Mat3& J_inv = inverse_inertia(J);
+    rd.G1 = J_inv * dM;
+    rd.f1 = J_inv * Vec3(M - w.cross(Vec3(J * w))) - rd.G1 * u.surfaces_rad;
     return rd;
   }
-  const Vec3 base = plant_derivative(model, m, x, u).segment<3>(state_index::p);
+  // General model: central differences of the nominal plant derivative.
+  MassProperties m = nominal;
+  m.cg_offset_m.setZero();
+  const Vec3 base = rigid_body_derivative(x, m, fm, model.gravity_m_s2()).segment<3>(state_index::p);
   for (int k = 0; k < 3; ++k) {
     const double h = step_for(u.surfaces_rad(k));
     const StateVector xp = plant_derivative(model, m, x, with_input(u, k, h));
@@ -80,6 +86,13 @@ RateDynamics nominal_rate_dynamics(const AirframeModel& model, const MassPropert
   }
   rd.f1 = base - rd.G1 * u.surfaces_rad;
   return rd;
+}
+
+RateDynamics nominal_rate_dynamics(const AirframeModel& model, const MassProperties& nominal,
+                                   const StateVector& x, const Controls& u) {
+  const AirData air = isa_troposphere(x(state_index::altitude));
+  const ForcesMoments fm = model.forces_moments(x, u, air, Eigen::VectorXd(0));
+  return nominal_rate_dynamics(model, nominal, x, u, fm, air);
 }
 
 Linearisation linearise(const AirframeModel& model, const MassProperties& mass,

@@ -146,6 +146,23 @@ const AirAngleTrig& air_angles_with_trig(const StateVector& x, const AirData& ai
   return memo.value;
 }
 
+// §1.6 The moment about O of the aerodynamic force F_A acting at the AC (a linear map of F_A):
+//   public:     T = F_A × (r_cg − r_ac);
+//   consistent: T = r_ac/O × F_A.
+void transfer_moment(const double FA[3], MomentTransfer transfer, double T[3]) {
+  if (transfer == MomentTransfer::public_form) {
+    const double* r = kPublicCgMinusAc_data;
+    T[0] = FA[1] * r[2] - FA[2] * r[1];
+    T[1] = FA[2] * r[0] - FA[0] * r[2];
+    T[2] = FA[0] * r[1] - FA[1] * r[0];
+  } else {
+    const double* r = kAcRelativeToO_data;
+    T[0] = r[1] * FA[2] - r[2] * FA[1];
+    T[1] = r[2] * FA[0] - r[0] * FA[2];
+    T[2] = r[0] * FA[1] - r[1] * FA[0];
+  }
+}
+
 // Aerodynamic force (body axes, N) and moment about O (N m), §1.5-§1.6, added to F and M.
 // Requires V_a ≥ kMinAirspeed_m_s (or NaN, which propagates). Scalar code: the result is written
 // once (no partial vector stores read back as pairs).
@@ -198,19 +215,7 @@ void add_aerodynamics(const StateVector& x, const Vec3& surfaces_rad, const AirA
   // §1.6 Dimensional moment about the AC, M_A,ac = C_M,ac Q S c̄, then the transfer to O.
   const double QSc_Nm = QS_N * kChord_m;
   double T[3];
-  if (options.transfer == MomentTransfer::public_form) {
-    // M_O = M_ac + F_A × (r_cg − r_ac)
-    const double* r = kPublicCgMinusAc_data;
-    T[0] = FA[1] * r[2] - FA[2] * r[1];
-    T[1] = FA[2] * r[0] - FA[0] * r[2];
-    T[2] = FA[0] * r[1] - FA[1] * r[0];
-  } else {
-    // M_O = M_ac + r_ac/O × F_A
-    const double* r = kAcRelativeToO_data;
-    T[0] = r[1] * FA[2] - r[2] * FA[1];
-    T[1] = r[2] * FA[0] - r[0] * FA[2];
-    T[2] = r[0] * FA[1] - r[1] * FA[0];
-  }
+  transfer_moment(FA, options.transfer, T);
   for (int i = 0; i < 3; ++i) F[i] += FA[i];
   M[0] += QSc_Nm * Cl + T[0];
   M[1] += QSc_Nm * Cm + T[1];
@@ -279,6 +284,34 @@ ForcesMoments RcamModel::forces_moments(const StateVector& x, const Controls& u,
   fm.moment_O_Nm = Vec3(M[0], M[1] + (mu1[2] * F1_N + mu2[2] * F2_N),
                         M[2] + (-(mu1[1] * F1_N) + -(mu2[1] * F2_N)));
   return fm;
+}
+
+// ∂M_O/∂δ in closed form (the moment is affine in the surfaces, §1.5-§1.6). Column k is the
+// change of M_O per rad of surface k at fixed state; with δ = [δA, δT, δR]:
+//   coefficient part  Q S c̄ · ∂C_M,ac/∂u   (kdCM_du_data, the constant matrix of §1.6);
+//   force part        transfer(∂F_A/∂δ_k), with F_A = C_bs [−CD, CY, −CL] Q S, where only
+//                     ∂CL/∂δT = 3.1 S_t/S (through α_t) and ∂CY/∂δR = 0.24 depend on δ:
+//                     ∂F_A/∂δT = −3.1 (S_t/S) Q S [−sin α, 0, cos α],  ∂F_A/∂δR = 0.24 Q S [0, 1, 0].
+// The engines do not depend on the surfaces. Below kMinAirspeed_m_s the aerodynamics vanish.
+std::optional<Mat3> RcamModel::surface_moment_jacobian(const StateVector& x, const Controls& /*u*/,
+                                                       const AirData& air) const {
+  const AirAngleTrig& at = air_angles_with_trig(x, air);
+  Mat3 dM = Mat3::Zero();
+  if (at.ad.airspeed_m_s < kMinAirspeed_m_s) return dM;
+  const double QS_N = at.ad.dynamic_pressure_Pa * kWingArea_m2;
+  const double QSc_Nm = QS_N * kChord_m;
+  for (int i = 0; i < 3; ++i) {
+    for (int k = 0; k < 3; ++k) dM(i, k) = QSc_Nm * kdCM_du_data[3 * i + k];
+  }
+  const double dZs_ddT_N = -kTailLiftSlope_per_rad * (kTailArea_m2 / kWingArea_m2) * QS_N;
+  const double dFA_ddT[3] = {-at.sin_alpha * dZs_ddT_N, 0.0, at.cos_alpha * dZs_ddT_N};
+  const double dFA_ddR[3] = {0.0, kCYdR_per_rad * QS_N, 0.0};
+  double T[3];
+  transfer_moment(dFA_ddT, options_.transfer, T);
+  for (int i = 0; i < 3; ++i) dM(i, 1) += T[i];
+  transfer_moment(dFA_ddR, options_.transfer, T);
+  for (int i = 0; i < 3; ++i) dM(i, 2) += T[i];
+  return dM;
 }
 
 }  // namespace l1andi::airframe

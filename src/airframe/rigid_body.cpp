@@ -20,7 +20,6 @@
 #include "l1andi/airframe/rigid_body.hpp"
 
 #include <Eigen/Cholesky>
-#include <Eigen/Geometry>  // cross products
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -43,17 +42,21 @@ constexpr double kSymmetryTolerance = 1e-12;
 // (finite, symmetric, positive definite) run in inverse_inertia() only when J_cg differs from the
 // last one that passed them; the order of the checks, hence which error a multiply bad input
 // reports, is the same as checking everything every call.
-void validate_mass(const MassProperties& mass) {
-  if (!(std::isfinite(mass.mass_kg) && mass.mass_kg > 0.0)) {
-    std::ostringstream os;
-    os << "mass_kg = " << mass.mass_kg << " must be finite and > 0";
-    throw Error("mass_kg", os.str());
-  }
+// (The messages are built out of line, so the checks inline into the derivative.)
+[[noreturn, gnu::cold, gnu::noinline]] void throw_bad_mass(double mass_kg) {
+  std::ostringstream os;
+  os << "mass_kg = " << mass_kg << " must be finite and > 0";
+  throw Error("mass_kg", os.str());
 }
-void validate_offset(const MassProperties& mass) {
-  if (!mass.cg_offset_m.allFinite()) {
-    throw Error("cg_offset_m", "CG offset cg_offset_m has a non-finite entry");
-  }
+[[noreturn, gnu::cold, gnu::noinline]] void throw_bad_offset() {
+  throw Error("cg_offset_m", "CG offset cg_offset_m has a non-finite entry");
+}
+inline void validate_mass(const MassProperties& mass) {
+  if (!(std::isfinite(mass.mass_kg) && mass.mass_kg > 0.0)) throw_bad_mass(mass.mass_kg);
+}
+inline void validate_offset(const MassProperties& mass) {
+  const Vec3& d = mass.cg_offset_m;
+  if (!(std::isfinite(d.x()) && std::isfinite(d.y()) && std::isfinite(d.z()))) throw_bad_offset();
 }
 void validate_symmetry(const Mat3& J_cg) {
   const double scale = J_cg.cwiseAbs().maxCoeff();
@@ -154,51 +157,80 @@ Mat3 body_to_ned(double phi, double theta, double psi) {
                       std::cos(psi));
 }
 
+namespace {
+// a × b in components (the same operation order as Eigen's cross()).
+struct Cross {
+  double x, y, z;
+  Cross(double ax, double ay, double az, double bx, double by, double bz)
+      : x(ay * bz - az * by), y(az * bx - ax * bz), z(ax * by - ay * bx) {}
+};
+}  // namespace
+
+// Scalar code (no Eigen expressions in the inner loop: the derivative is evaluated at every
+// Runge-Kutta stage, four times per plant step, and the small fixed-size expressions cost more
+// in loads and stores than in arithmetic). Each line names the vector it computes.
 StateVector rigid_body_derivative(const StateVector& x, const MassProperties& mass,
                                   const ForcesMoments& fm, double g) {
   namespace si = state_index;
-  const Mat3& J_cg_inv = checked_inverse_inertia(mass);
+  const Mat3& Ji = checked_inverse_inertia(mass);  // J_cg⁻¹
+  const Mat3& J = mass.J_cg;
 
   const double m = mass.mass_kg;
-  const Vec3& dr = mass.cg_offset_m;
-  const Vec3 v = x.segment<3>(si::u);
-  const Vec3 w = x.segment<3>(si::p);
+  const double dx = mass.cg_offset_m.x(), dy = mass.cg_offset_m.y(), dz = mass.cg_offset_m.z();
+  const double u = x(si::u), v = x(si::v), w = x(si::w);
+  const double p = x(si::p), q = x(si::q), r = x(si::r);
+  const double Fx = fm.force_N.x(), Fy = fm.force_N.y(), Fz = fm.force_N.z();
   const double sf = std::sin(x(si::phi)), cf = std::cos(x(si::phi));
   const double st = std::sin(x(si::theta)), ct = std::cos(x(si::theta));
   const double ss = std::sin(x(si::psi)), cs = std::cos(x(si::psi));
 
-  // g_b = R_NBᵀ [0, 0, g] = g × (third row of R_NB), as gravity_body().
-  const Vec3 g_b = g * Vec3(-st, sf * ct, cf * ct);
-  const Vec3 w_x_v = w.cross(v);
-
   // (ii) with its right-hand side simplified exactly (see the top of this file):
-  //   b_M − Δr×b_F = M_O − Δr×F − ω×(J_cg ω),
+  //   J_cg ω̇ = M_O − Δr×F − ω×(J_cg ω),
   // since ω×(J_O ω) = ω×(J_cg ω) − m(Δr·ω) ω×Δr and Δr×(m ω×(ω×Δr)) = −m(Δr·ω) ω×Δr cancel,
   // as do the gravity moments Δr×m g_b. Besides saving J_O and five cross products, this avoids
   // the cancellation of those large terms (Δr×m g_b ≈ 4·10⁵ N m after the CG shift).
-  const Vec3 w_dot = J_cg_inv * Vec3(fm.moment_O_Nm - dr.cross(fm.force_N) - w.cross(mass.J_cg * w));
-  // (i): v̇ = b_F/m + Δr×ω̇ with b_F/m = F/m + g_b − ω×v − ω×(ω×Δr).
-  const Vec3 v_dot = fm.force_N / m + g_b - w_x_v - w.cross(w.cross(dr)) + dr.cross(w_dot);
+  const double Jw_x = J(0, 0) * p + J(0, 1) * q + J(0, 2) * r;  // J_cg ω
+  const double Jw_y = J(1, 0) * p + J(1, 1) * q + J(1, 2) * r;
+  const double Jw_z = J(2, 0) * p + J(2, 1) * q + J(2, 2) * r;
+  const Cross dr_F(dx, dy, dz, Fx, Fy, Fz);             // Δr × F
+  const Cross w_Jw(p, q, r, Jw_x, Jw_y, Jw_z);          // ω × (J_cg ω)
+  const double hx = fm.moment_O_Nm.x() - dr_F.x - w_Jw.x;
+  const double hy = fm.moment_O_Nm.y() - dr_F.y - w_Jw.y;
+  const double hz = fm.moment_O_Nm.z() - dr_F.z - w_Jw.z;
+  const double p_dot = Ji(0, 0) * hx + Ji(0, 1) * hy + Ji(0, 2) * hz;  // ω̇ = J_cg⁻¹ h
+  const double q_dot = Ji(1, 0) * hx + Ji(1, 1) * hy + Ji(1, 2) * hz;
+  const double r_dot = Ji(2, 0) * hx + Ji(2, 1) * hy + Ji(2, 2) * hz;
+
+  // (i): v̇ = F/m + g_b − ω×v − ω×(ω×Δr) + Δr×ω̇, with g_b = R_NBᵀ [0, 0, g] = g × (third row of
+  // R_NB), as gravity_body().
+  const Cross w_v(p, q, r, u, v, w);                        // ω × v
+  const Cross w_dr(p, q, r, dx, dy, dz);                    // ω × Δr
+  const Cross w_w_dr(p, q, r, w_dr.x, w_dr.y, w_dr.z);      // ω × (ω × Δr)
+  const Cross dr_wdot(dx, dy, dz, p_dot, q_dot, r_dot);     // Δr × ω̇
 
   // Euler kinematics (3-2-1); singular at cos θ = 0 (the result is then ±Inf/NaN, not a throw).
-  const double q_s_r_c = w.y() * sf + w.z() * cf;
+  const double q_s_r_c = q * sf + r * cf;
   const double sec_t = 1.0 / ct;
 
   // Navigation: [ṅ, ė, ḋ] = R_NB v (velocity of O, not of the CG), altitude rate = −ḋ, as
   // R_z(ψ) (R_y(θ) R_x(φ) v): ψ enters only the north and east rows.
-  const double v_rolled_z = sf * v.y() + cf * v.z();  // z of R_x(φ) v
-  const double a = ct * v.x() + st * v_rolled_z;      // x of R_y(θ) R_x(φ) v
-  const double b = cf * v.y() - sf * v.z();           // y of R_x(φ) v
+  const double v_rolled_z = sf * v + cf * w;  // z of R_x(φ) v
+  const double a = ct * u + st * v_rolled_z;  // x of R_y(θ) R_x(φ) v
+  const double b = cf * v - sf * w;           // y of R_x(φ) v
 
   StateVector xdot;
-  xdot.segment<3>(si::u) = v_dot;
-  xdot.segment<3>(si::p) = w_dot;
-  xdot(si::phi) = w.x() + q_s_r_c * st * sec_t;
-  xdot(si::theta) = w.y() * cf - w.z() * sf;
+  xdot(si::u) = Fx / m + g * -st - w_v.x - w_w_dr.x + dr_wdot.x;
+  xdot(si::v) = Fy / m + g * (sf * ct) - w_v.y - w_w_dr.y + dr_wdot.y;
+  xdot(si::w) = Fz / m + g * (cf * ct) - w_v.z - w_w_dr.z + dr_wdot.z;
+  xdot(si::p) = p_dot;
+  xdot(si::q) = q_dot;
+  xdot(si::r) = r_dot;
+  xdot(si::phi) = p + q_s_r_c * st * sec_t;
+  xdot(si::theta) = q * cf - r * sf;
   xdot(si::psi) = q_s_r_c * sec_t;
   xdot(si::north) = cs * a - ss * b;
   xdot(si::east) = ss * a + cs * b;
-  xdot(si::altitude) = st * v.x() - ct * v_rolled_z;
+  xdot(si::altitude) = st * u - ct * v_rolled_z;
   return xdot;
 }
 

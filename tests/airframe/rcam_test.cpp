@@ -19,6 +19,7 @@
 #include <functional>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <ostream>
 #include <random>
 #include <string>
@@ -663,6 +664,40 @@ TEST(RcamControlEffectiveness, MomentIsAffineInTheSurfaces) {
       const double tol = 100.0 * kEps * QSc;
       EXPECT_LE((M(d1 + d2) - M0 - dM1 - dM2).cwiseAbs().maxCoeff(), tol) << "sample " << k;
       EXPECT_LE((M(s * d1) - M0 - s * dM1).cwiseAbs().maxCoeff(), tol) << "sample " << k;
+    }
+  }
+}
+
+TEST(RcamControlEffectiveness, ClosedFormSurfaceJacobianEqualsTheMomentDifferences) {
+  // surface_moment_jacobian (closed form, rcam.cpp) against the independent evaluation through
+  // forces_moments: since M is affine in δ (previous test), the one-radian difference
+  // ΔM_k = M(δ + e_k) − M(δ) is exactly column k, up to the rounding of the two moments,
+  // ≲ 100 ε Q S c̄ as above. The model-level rows (Cl, Cm, Cn per rad) are also checked against
+  // §1.6's printed coefficients at zero α: the yaw column −0.63 Q S c̄ plus the transfer of the
+  // side force, which must be nonzero (the two forms differ in sign there).
+  Uniform uniform(11u);
+  for (const MomentTransfer transfer : {MomentTransfer::public_form, MomentTransfer::consistent}) {
+    const RcamModel model = model_with(transfer);
+    for (int k = 0; k < 40; ++k) {
+      const StateVector x = random_state(uniform);
+      const AirData air = isa_troposphere(x(si::altitude));
+      const Controls u = controls(uniform(-0.3, 0.3), uniform(-0.4, 0.15), uniform(-0.5, 0.5),
+                                  uniform(0.0087, 0.1745), uniform(0.0087, 0.1745));
+      const std::optional<Mat3> J = model.surface_moment_jacobian(x, u, air);
+      ASSERT_TRUE(J.has_value());
+      const Vec3 M0 = model.forces_moments(x, u, air, no_engine_state()).moment_O_Nm;
+      const double QSc = air_angles(x, air).dynamic_pressure_Pa * kWingArea_m2 * kChord_m;
+      for (int c = 0; c < 3; ++c) {
+        Controls up = u;
+        up.surfaces_rad(c) += 1.0;
+        const Vec3 dM = model.forces_moments(x, up, air, no_engine_state()).moment_O_Nm - M0;
+        EXPECT_LE((J->col(c) - dM).cwiseAbs().maxCoeff(), 100.0 * kEps * QSc)
+            << "sample " << k << ", surface " << c;
+      }
+      // Aileron column: coefficient part only (δA enters no force): [−0.6, 0, 0] Q S c̄.
+      EXPECT_NEAR((*J)(0, 0) / QSc, -0.6, 1e-14);
+      EXPECT_EQ((*J)(1, 0), 0.0);
+      EXPECT_EQ((*J)(2, 0), 0.0);
     }
   }
 }

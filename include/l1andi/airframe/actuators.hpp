@@ -17,6 +17,13 @@ struct ActuatorChannel {
   double min = 0, max = 0;     ///< position limits (rad, or the throttle unit)
   double rate_limit = 0;       ///< |δ̇| limit (rad/s or unit/s), > 0; +∞ for none
   bool confirmed = true;       ///< false where the data sheet marks the value unverified [U]
+
+  /// δ̇ = sat_rate(ω (sat_pos(δ_cmd) − δ)) of this channel at position δ and command δ_cmd.
+  double rate(double position, double command) const {
+    const double target = command < min ? min : (command > max ? max : command);
+    const double r = bandwidth_rad_s * (target - position);
+    return r < -rate_limit ? -rate_limit : (r > rate_limit ? rate_limit : r);
+  }
 };
 
 /// One value per actuator channel (3 surfaces + at most 13 throttles), kept off the heap.

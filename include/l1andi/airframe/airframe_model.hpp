@@ -9,6 +9,7 @@
 // beside the 12 rigid-body states.
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,16 @@ class AirframeModel {
   /// with Δr = 0 are exactly ω̇ = f1 + G1 δ and G1 follows from one evaluation per surface).
   /// RCAM: true (airframes.md §1.6: ∂C_M/∂u is constant; tested). Table models: false.
   virtual bool moments_affine_in_surfaces() const { return false; }
+
+  /// ∂M_O/∂δ, N m/rad (rows: roll, pitch, yaw moment about O, body axes; columns: the three
+  /// surfaces) at the state x, controls u and air data air, when the model has it in closed form
+  /// (the controller's nominal model G1 of (67) needs it at every sample). std::nullopt: the
+  /// caller differentiates forces_moments instead.
+  virtual std::optional<Mat3> surface_moment_jacobian(const StateVector& /*x*/,
+                                                      const Controls& /*u*/,
+                                                      const AirData& /*air*/) const {
+    return std::nullopt;
+  }
 
   /// Extra (engine) states, their derivative; none by default.
   virtual int engine_states() const { return 0; }

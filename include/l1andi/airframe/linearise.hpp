@@ -32,6 +32,11 @@ struct RateDynamics {
 };
 RateDynamics nominal_rate_dynamics(const AirframeModel& model, const MassProperties& nominal,
                                    const StateVector& x, const Controls& u);
+/// The same, given the model's forces and moments `fm` at (x, u) and the air data `air` at x
+/// (a simulation that evaluates them anyway for the plant passes them in).
+RateDynamics nominal_rate_dynamics(const AirframeModel& model, const MassProperties& nominal,
+                                   const StateVector& x, const Controls& u,
+                                   const ForcesMoments& fm, const AirData& air);
 
 /// A, B, A_p, B_p of the true plant (mass with its CG offset) and G1, f1 of the nominal model.
 Linearisation linearise(const AirframeModel& model, const MassProperties& mass,

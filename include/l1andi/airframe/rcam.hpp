@@ -41,6 +41,10 @@ class RcamModel final : public AirframeModel {
 
   ForcesMoments forces_moments(const StateVector& x, const Controls& u, const AirData& air,
                                const Eigen::VectorXd& engine_state) const override;
+  /// Closed form of ∂M_O/∂δ (see rcam.cpp); equal to the unit-deflection difference of
+  /// forces_moments up to rounding (tested).
+  std::optional<Mat3> surface_moment_jacobian(const StateVector& x, const Controls& u,
+                                              const AirData& air) const override;
 
   const RcamOptions& options() const { return options_; }
 
