@@ -233,8 +233,10 @@ void Simulator::sample(double t) {
     }
   }
   main_.cmd.head<3>() = u;
-  if (reference_) {
+  if (reference_ || config_.log_disturbance) {
     last_disturbance_ = disturbance(t, main_.z, main_.cmd, truth);
+  }
+  if (reference_) {
     Flight& r = reference_->flight;
     outer_sample(t, r, false);
     const control::RateInput rin = rate_input(r.z, r.cmd, r.omega_cmd);
@@ -337,8 +339,8 @@ LogSample Simulator::log_sample(double t) const {
   if (reference_) {
     ls.reference_omega_rad_s = reference_->flight.z.segment<3>(si::p);
     ls.reference_u_l1_rad = reference_->u_l1;
-    ls.disturbance = last_disturbance_;
   }
+  if (reference_ || config_.log_disturbance) ls.disturbance = last_disturbance_;
   return ls;
 }
 

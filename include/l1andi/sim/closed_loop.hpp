@@ -96,6 +96,9 @@ struct SimConfig {
   double shift_ramp_s = 0.0;     ///< 0: instantaneous (the paper)
   bool ideal_actuators = false;  ///< surfaces follow the commands exactly (no lag, no limits)
   bool reference_system = false;  ///< fly the reference system alongside (L1-ANDI and L1 only)
+  /// Log δ(x, t) (LogSample::disturbance) in every run, not only with the reference system:
+  /// one more plant derivative per controller sample. The report judges bound assumptions on it.
+  bool log_disturbance = false;
   double saturation_limit_s = 1.0;
   /// Pure time delay of the surface commands at the plant input, s, rounded to whole controller
   /// samples (the controller's own laws see the undelayed command, as in a real loop). Delay and
