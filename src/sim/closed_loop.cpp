@@ -116,23 +116,33 @@ Vec3 Simulator::cg_at(double t) const {
   return before + s * (config_.cg_after_m - before);
 }
 
-Vec Simulator::plant_derivative(double t, const Vec& z, const Vec& cmd) const {
+void Simulator::plant_derivative(double t, const Vec& z, const Vec& cmd, Vec& dz,
+                                 const airframe::ForcesMoments* forces) const {
   plant_mass_.cg_offset_m = cg_at(t);
-  Vec dz(12 + nc_);
-  dz.head<12>() =
-      airframe::plant_derivative(*setup_.model, plant_mass_, z.head<12>(), controls(z, cmd));
-  if (config_.ideal_actuators) {
-    dz.tail(nc_).setZero();
+  const airframe::StateVector x = z.head<12>();
+  const double g = setup_.model->gravity_m_s2();
+  if (forces != nullptr) {
+    dz.head<12>() = airframe::rigid_body_derivative(x, plant_mass_, *forces, g);
   } else {
-    dz.tail(nc_) = setup_.actuators.derivative(z.tail(nc_), cmd);
+    dz.head<12>() = airframe::plant_derivative(*setup_.model, plant_mass_, x, controls(z, cmd));
   }
-  return dz;
+  for (int k = 0; k < nc_; ++k) {
+    dz(12 + k) = config_.ideal_actuators
+                     ? 0.0
+                     : setup_.actuators.channels[static_cast<std::size_t>(k)].rate(z(12 + k),
+                                                                                  cmd(k));
+  }
 }
 
-control::RateInput Simulator::rate_input(const Vec& z, const Vec& cmd,
-                                         const Vec3& omega_cmd) const {
-  const airframe::RateDynamics rd = airframe::nominal_rate_dynamics(*setup_.model, setup_.nominal,
-                                                                    z.head<12>(), controls(z, cmd));
+control::RateInput Simulator::rate_input(const Vec& z, const Vec& cmd, const Vec3& omega_cmd,
+                                         airframe::ForcesMoments* forces) const {
+  const airframe::StateVector x = z.head<12>();
+  const airframe::Controls u = controls(z, cmd);
+  const airframe::AirData air = airframe::isa_troposphere(x(si::altitude));
+  const airframe::ForcesMoments fm = setup_.model->forces_moments(x, u, air, Eigen::VectorXd(0));
+  if (forces != nullptr) *forces = fm;
+  const airframe::RateDynamics rd =
+      airframe::nominal_rate_dynamics(*setup_.model, setup_.nominal, x, u, fm, air);
   control::RateInput in;
   in.omega_rad_s = z.segment<3>(si::p);
   in.omega_cmd_rad_s = omega_cmd;
@@ -210,7 +220,11 @@ void Simulator::outer_sample(double t, Flight& f, bool measured) const {
 void Simulator::sample(double t) {
   const double T = config_.controller_dt_s;
   outer_sample(t, main_, true);
-  const control::RateInput truth = rate_input(main_.z, main_.cmd, main_.omega_cmd);
+  const control::RateInput truth =
+      rate_input(main_.z, main_.cmd, main_.omega_cmd, &sample_forces_);
+  // With lagged actuators the forces depend on the plant state only, so the next step's first
+  // stage (the same state) can reuse them; ideal actuators take the new command instead.
+  sample_forces_valid_ = !config_.ideal_actuators && !continuous();
   control::RateInput in = truth;
   if (noisy_) {
     const long k = std::lround(t / T);
@@ -247,15 +261,26 @@ void Simulator::sample(double t) {
   }
 }
 
+namespace {
+// One classical Runge-Kutta step of ż = f(t, z) from t over h, in place; f(t, z, ż) writes the
+// derivative into its last argument (stage buffers on the stack: Vec has a fixed capacity).
+template <class F>
+void rk4_step(Vec& z, double t, double h, F&& f) {
+  const Eigen::Index n = z.size();
+  Vec k1(n), k2(n), k3(n), k4(n), y(n);
+  f(t, z, k1);
+  y = z + 0.5 * h * k1;
+  f(t + 0.5 * h, y, k2);
+  y = z + 0.5 * h * k2;
+  f(t + 0.5 * h, y, k3);
+  y = z + h * k3;
+  f(t + h, y, k4);
+  z += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+}  // namespace
+
 void Simulator::advance(double t) {
   const double h = config_.plant_dt_s;
-  auto rk4 = [&](Vec& z, auto&& f) {
-    const Vec k1 = f(t, z);
-    const Vec k2 = f(t + 0.5 * h, Vec(z + 0.5 * h * k1));
-    const Vec k3 = f(t + 0.5 * h, Vec(z + 0.5 * h * k2));
-    const Vec k4 = f(t + h, Vec(z + h * k3));
-    z += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-  };
   if (continuous()) {
     // Plant and controller states together; the surface command follows the controller output
     // at every stage (the attitude loop's rate command and the throttle are held).
@@ -263,16 +288,16 @@ void Simulator::advance(double t) {
     Vec w(n + control::kRateStates);
     w.head(n) = main_.z;
     w.tail(control::kRateStates) = controller_state_;
-    rk4(w, [&](double ts, const Vec& s) {
+    rk4_step(w, t, h, [&](double ts, const Vec& s, Vec& ds) {
       const Vec z = s.head(n);
       const control::RateState c = s.tail(control::kRateStates);
       Vec cmd = main_.cmd;
       const control::RateInput in = rate_input(z, cmd, main_.omega_cmd);
       cmd.head<3>() = controller_.output(in, c);
-      Vec ds(n + control::kRateStates);
-      ds.head(n) = plant_derivative(ts, z, cmd);
+      Vec dz(n);
+      plant_derivative(ts, z, cmd, dz);
+      ds.head(n) = dz;
       ds.tail(control::kRateStates) = controller_.state_derivative(in, c);
-      return ds;
     });
     main_.z = w.head(n);
     controller_state_ = w.tail(control::kRateStates);
@@ -282,11 +307,18 @@ void Simulator::advance(double t) {
           controller_.output(rate_input(main_.z, main_.cmd, main_.omega_cmd), controller_state_);
     }
   } else {
-    rk4(main_.z, [&](double ts, const Vec& z) { return plant_derivative(ts, z, main_.cmd); });
+    bool first_stage = true;
+    rk4_step(main_.z, t, h, [&](double ts, const Vec& z, Vec& dz) {
+      const bool reuse = first_stage && sample_forces_valid_;
+      plant_derivative(ts, z, main_.cmd, dz, reuse ? &sample_forces_ : nullptr);
+      first_stage = false;
+    });
   }
+  sample_forces_valid_ = false;
   if (reference_) {
     Flight& r = reference_->flight;
-    rk4(r.z, [&](double ts, const Vec& z) { return plant_derivative(ts, z, r.cmd); });
+    rk4_step(r.z, t, h,
+             [&](double ts, const Vec& z, Vec& dz) { plant_derivative(ts, z, r.cmd, dz); });
   }
 }
 

@@ -55,11 +55,15 @@ class Simulator {
  private:
   airframe::Controls controls(const Vec& z, const Vec& cmd) const;
   Vec3 cg_at(double t) const;
-  /// d/dt of the plant states under the actuator commands `cmd`.
-  Vec plant_derivative(double t, const Vec& z, const Vec& cmd) const;
+  /// d/dt of the plant states under the actuator commands `cmd`, written to dz (size of z).
+  /// `forces`: the model's forces and moments at (z, cmd) when already known, else nullptr.
+  void plant_derivative(double t, const Vec& z, const Vec& cmd, Vec& dz,
+                        const airframe::ForcesMoments* forces = nullptr) const;
   /// The controller's input at plant state z with actuator commands cmd (the surface positions
-  /// are cmd's for ideal actuators).
-  control::RateInput rate_input(const Vec& z, const Vec& cmd, const Vec3& omega_cmd) const;
+  /// are cmd's for ideal actuators); the model's forces and moments there go to *forces when
+  /// given.
+  control::RateInput rate_input(const Vec& z, const Vec& cmd, const Vec3& omega_cmd,
+                                airframe::ForcesMoments* forces = nullptr) const;
   /// The controller's f, G (f1, G1 of (67); for the linear baselines A_p x − B_p u_trim, B_p).
   void nominal_model(const control::RateInput& in, Vec3& f, Mat3& G) const;
   /// δ = G⁻¹(ω̇_true − f) − δ_surf at the plant state z and time t.
@@ -88,6 +92,11 @@ class Simulator {
   };
   std::optional<Reference> reference_;
   Vec3 last_disturbance_ = Vec3::Zero();
+  /// The forces and moments at the flown state of the last sample, reused by the first
+  /// Runge-Kutta stage of the next plant step (the same state and, with lagged actuators, the
+  /// same surface positions); valid only from a sample to the step that follows it.
+  airframe::ForcesMoments sample_forces_;
+  bool sample_forces_valid_ = false;
   std::deque<Vec3> delay_line_;  ///< surface commands waiting for the input delay
   long delay_samples_ = 0;
   bool noisy_ = false;
