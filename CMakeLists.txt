@@ -149,8 +149,13 @@ endif()
 add_library(l1andi_job
   src/job/main_job.cpp
   src/job/html_report.cpp
+  src/job/paper_claims.cpp
+  src/job/bound_assumptions.cpp
   src/job/sha256.cpp)
 target_link_libraries(l1andi_job PUBLIC l1andi_campaign l1andi_app l1andi_report l1andi_tune)
+# Optimiser versions for the traceability block: NLopt's CMake package, Ipopt's pkg-config.
+target_compile_definitions(l1andi_job PRIVATE L1ANDI_NLOPT_VERSION="${NLopt_VERSION}"
+                           L1ANDI_IPOPT_VERSION="${IPOPT_VERSION}")
 target_compile_definitions(l1andi_job PRIVATE L1ANDI_GIT_COMMIT="${L1ANDI_GIT_HEAD}"
                            L1ANDI_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
                            L1ANDI_CXX_FLAGS="${CMAKE_CXX_FLAGS_RELEASE} -Wall -Wextra -Wpedantic -ffp-contract=off")

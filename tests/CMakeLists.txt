@@ -75,7 +75,7 @@ target_link_libraries(tune_tests PRIVATE l1andi_tune l1andi_design l1andi_app l1
 # The paper's claims on the shipped design (every scenario x controller, about 3 s).
 l1andi_add_test(app_tests
   app/scenario_claims_test.cpp)
-target_link_libraries(app_tests PRIVATE l1andi_app)
+target_link_libraries(app_tests PRIVATE l1andi_app l1andi_job)
 
 l1andi_add_test(tune_cli_tests
   tune/tune_cli_test.cpp)
@@ -90,6 +90,8 @@ target_link_libraries(campaign_tests PRIVATE l1andi_campaign)
 
 # The main job: report.json against docs/report.schema.json, a self-contained report.html.
 l1andi_add_test(job_tests
-  job/main_job_test.cpp)
+  job/main_job_test.cpp
+  job/paper_claims_test.cpp
+  job/bound_assumptions_test.cpp)
 target_link_libraries(job_tests PRIVATE l1andi_job valijson)
 target_compile_options(job_tests PRIVATE -Wno-array-bounds -Wno-restrict -Wno-stringop-overflow)

@@ -1,7 +1,9 @@
 // The paper's claims (NOTES §7) on the shipped design designs/rcam_cruise.json: every scenario
 // flown once per controller (cached), then compared. Where our airframe (RCAM, not the paper's
 // aircraft) does not reproduce a claim, the test states what happens instead and asserts that,
-// with the measured values in the comments; the thresholds are not tuned to pass.
+// with the measured values in the comments; the thresholds are not tuned to pass. The verdicts
+// come from job::judge_paper_claims, the same judge as the report of `l1andi run`, so the test
+// and the report judge identically; the raw numbers are asserted next to them.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +15,7 @@
 #include "l1andi/airframe/linearise.hpp"
 #include "l1andi/analysis/l1_design.hpp"
 #include "l1andi/app/scenario_run.hpp"
+#include "l1andi/job/paper_claims.hpp"
 
 namespace l1andi::app {
 namespace {
@@ -44,24 +47,27 @@ const ScenarioRun& run(const std::string& scenario, ControllerKind k) {
   return it->second;
 }
 
-// max and mean of ‖ω − ω_cmd‖∞ (deg/s) over [t0, t1].
-struct Window {
-  double max = 0.0, mean = 0.0;
-};
-Window rate_error(const sim::SimResult& r, double t0, double t1) {
-  Window w;
-  int n = 0;
-  for (const sim::LogSample& s : r.log) {
-    if (s.t_s < t0 || s.t_s > t1) continue;
-    const double e =
-        (s.x.segment<3>(airframe::state_index::p) - s.omega_cmd_rad_s).lpNorm<Eigen::Infinity>() *
-        kDeg;
-    w.max = std::max(w.max, e);
-    w.mean += e;
-    ++n;
+using job::ClaimStatus;
+using job::rate_error;  // max and mean of ‖ω − ω_cmd‖∞ (deg/s) over [t0, t1]
+
+// The report's judgement of one claim on the scenario's controllers.
+job::ClaimJudgement judged(const std::string& scenario, const std::string& id) {
+  const design::ScenarioSpec& s = design::find_scenario(shipped(), scenario);
+  std::vector<const ScenarioRun*> runs;
+  for (ControllerKind k : s.controllers) runs.push_back(&run(scenario, k));
+  for (const job::ClaimJudgement& c : job::judge_paper_claims(s, runs)) {
+    if (c.id == id) return c;
   }
-  w.mean /= std::max(n, 1);
-  return w;
+  ADD_FAILURE() << "no claim " << id;
+  return {};
+}
+
+double measured(const job::ClaimJudgement& c, const std::string& name) {
+  for (const job::MeasuredValue& v : c.measured) {
+    if (v.name == name) return v.value;
+  }
+  ADD_FAILURE() << "no measured value " << name << " in " << c.id;
+  return NAN;
 }
 
 const ControllerKind kAll[] = {ControllerKind::ndi, ControllerKind::l1andi, ControllerKind::andi,
@@ -75,6 +81,9 @@ TEST(ScenarioA, NdiKeepsASteadyRateErrorAfterTheShift) {
   const ScenarioRun& ndi = run("cg_shift_wings_level", ControllerKind::ndi);
   ASSERT_EQ(ndi.result.status, sim::RunStatus::ok) << ndi.result.reason;
   EXPECT_GT(rate_error(ndi.result, 16.0, 20.0).mean, 0.5);
+  const job::ClaimJudgement c = judged("cg_shift_wings_level", "ndi_degrades");
+  EXPECT_EQ(c.status, ClaimStatus::reproduced) << c.explanation;
+  EXPECT_EQ(measured(c, "ndi_steady_rate_error"), rate_error(ndi.result, 16.0, 20.0).mean);
 }
 
 // L1-ANDI returns below 5 % of NDI's steady error within 2 s of the shift and stays there.
@@ -85,6 +94,9 @@ TEST(ScenarioA, L1AndiReturnsBelowFivePercentOfNdiWithinTwoSeconds) {
   const ScenarioRun& l1andi = run("cg_shift_wings_level", ControllerKind::l1andi);
   ASSERT_EQ(l1andi.result.status, sim::RunStatus::ok) << l1andi.result.reason;
   EXPECT_LT(rate_error(l1andi.result, 14.0, 20.0).max, 0.05 * ndi);
+  const job::ClaimJudgement c = judged("cg_shift_wings_level", "l1andi_recovers");
+  EXPECT_EQ(c.status, ClaimStatus::reproduced) << c.explanation;
+  EXPECT_LT(measured(c, "l1andi_recovery_time"), 0.9);  // measured 0.88 s
 }
 
 // Paper: MRAC oscillates at Γ = 400, L1-ANDI does not. Here ANDI and MRAC (no filter) are
@@ -100,6 +112,8 @@ TEST(ScenarioA, MracRingsFarMoreThanL1AndiAndTheLinearisedLoopSaysWhy) {
   EXPECT_GT(mrac.modes.min_damping_frequency_rad_s, 10.0);  // a fast (adaptation) mode
   EXPECT_TRUE(l1andi.modes.stable);
   EXPECT_TRUE(run("cg_shift_wings_level", ControllerKind::ndi).modes.stable);
+  EXPECT_EQ(judged("cg_shift_wings_level", "mrac_oscillates").status, ClaimStatus::reproduced);
+  EXPECT_EQ(judged("cg_shift_wings_level", "l1_no_oscillation").status, ClaimStatus::reproduced);
 }
 
 // Without the filter the estimation loop reaches the plant directly; with it, the least damped
@@ -147,6 +161,8 @@ TEST(ScenarioB, OvershootL1AndiBelowAndiAndAlikeWithL1) {
     EXPECT_NEAR(l1.rate[j].overshoot_pct, l1andi.rate[j].overshoot_pct, 2.0) << j;
     EXPECT_LT(l1andi.rate[j].overshoot_pct, 5.0) << j;
   }
+  EXPECT_EQ(judged("rate_commands", "overshoot_below_andi").status, ClaimStatus::reproduced);
+  EXPECT_EQ(judged("rate_commands", "overshoot_below_l1").status, ClaimStatus::not_reproduced);
 }
 
 // Paper: L1's and MRAC's estimates are much larger than L1-ANDI's. MRAC: reproduced (σ̂ at its
@@ -158,6 +174,8 @@ TEST(ScenarioB, MracEstimatesFarLargerL1AlikeWithL1Andi) {
             10.0 * l1andi.max_abs_sigma_hat);
   EXPECT_NEAR(run("rate_commands", ControllerKind::l1).metrics.max_abs_sigma_hat,
               l1andi.max_abs_sigma_hat, 0.3 * l1andi.max_abs_sigma_hat);
+  EXPECT_EQ(judged("rate_commands", "estimates_mrac_larger").status, ClaimStatus::reproduced);
+  EXPECT_EQ(judged("rate_commands", "estimates_l1_larger").status, ClaimStatus::not_reproduced);
 }
 
 // ---- (d) attitude commands ----------------------------------------------------------------------
@@ -173,6 +191,7 @@ TEST(ScenarioD, AttitudeLoopOnL1AndiHoldsAlphaThroughTheShiftBetterThanNdi) {
             5.0 * l1andi.metrics.attitude[0].rms_error_after_event);
   // The 5 deg roll step is followed: φ within 0.2 deg of its command after the shift.
   EXPECT_LT(l1andi.metrics.attitude[2].peak_abs_error_after_event, 0.2);
+  EXPECT_EQ(judged("attitude_commands", "ndi_degrades").status, ClaimStatus::reproduced);
 }
 
 // ---- bounds
@@ -229,6 +248,13 @@ TEST(Saturation, SaturatingScenarioIsFlaggedForEveryController) {
     EXPECT_EQ(r.result.status, sim::RunStatus::saturated) << to_string(k) << r.result.reason;
     EXPECT_GT(r.metrics.saturation_time_s, 1.0) << to_string(k);
     EXPECT_TRUE(std::isfinite(r.metrics.max_surface_deg)) << to_string(k);
+  }
+  // With L1-ANDI and NDI on the limits no claim can be judged there.
+  const design::ScenarioSpec& s = design::find_scenario(shipped(), "rate_commands_saturating");
+  std::vector<const ScenarioRun*> runs;
+  for (ControllerKind k : s.controllers) runs.push_back(&run(s.name, k));
+  for (const job::ClaimJudgement& c : job::judge_paper_claims(s, runs)) {
+    EXPECT_EQ(c.status, ClaimStatus::not_applicable) << c.id;
   }
 }
 
