@@ -37,4 +37,13 @@ double normal_at(std::uint64_t seed, std::uint64_t run, std::uint32_t purpose,
   return std::sqrt(-2.0 * std::log(1.0 - u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
 
+std::array<double, 2> normal_pair_at(std::uint64_t seed, std::uint64_t run, std::uint32_t purpose,
+                                     std::uint32_t index) {
+  const auto r = block(seed, run, purpose, index);
+  const double u1 = to_unit(r[0], r[1]), u2 = to_unit(r[2], r[3]);
+  const double radius = std::sqrt(-2.0 * std::log(1.0 - u1));
+  const double angle = 2.0 * std::numbers::pi * u2;
+  return {radius * std::cos(angle), radius * std::sin(angle)};
+}
+
 }  // namespace l1andi::campaign

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <numeric>
 
+#include "l1andi/campaign/random.hpp"
 #include "l1andi/design/json_input.hpp"
 #include "support/cli.hpp"
 
@@ -103,6 +104,33 @@ TEST(Dispersion, ChoiceDrawsEachValueWithEqualFrequency) {
 
 // Streams are pure functions of (seed, run, parameter): declaring another parameter does not
 // change a parameter's draws, and another seed does.
+TEST(Random, BoxMullerPairsAreTwoIndependentStandardNormals) {
+  // Both branches of normal_pair_at over kN counters: mean 0 and sd 1 within 4 standard errors
+  // (as above), the sample correlation within 4/√N of 0 (its standard error for independent
+  // normals is 1/√N), the tail mass beyond 2 within 4 binomial standard errors of 4.55 %, and
+  // the first branch is normal_at's value exactly (the same formula on the same counter).
+  std::vector<double> a, b;
+  for (int i = 0; i < kN; ++i) {
+    const auto z = normal_pair_at(99, 3, 2, static_cast<std::uint32_t>(i));
+    ASSERT_EQ(z[0], normal_at(99, 3, 2, static_cast<std::uint32_t>(i)));
+    a.push_back(z[0]);
+    b.push_back(z[1]);
+  }
+  for (const std::vector<double>* v : {&a, &b}) {
+    EXPECT_NEAR(mean_of(*v), 0.0, 4.0 / std::sqrt(kN));
+    EXPECT_NEAR(sd_of(*v), 1.0, 4.0 / std::sqrt(kN));
+    const double tail = std::count_if(v->begin(), v->end(),
+                                      [](double x) { return std::abs(x) > 2.0; }) /
+                        static_cast<double>(kN);
+    EXPECT_NEAR(tail, 0.0455003, 4.0 * std::sqrt(0.0455 * 0.9545 / kN));
+  }
+  double cov = 0.0;
+  const double ma = mean_of(a), mb = mean_of(b);
+  for (int i = 0; i < kN; ++i) cov += (a[i] - ma) * (b[i] - mb);
+  const double corr = cov / ((kN - 1) * sd_of(a) * sd_of(b));
+  EXPECT_NEAR(corr, 0.0, 4.0 / std::sqrt(kN));
+}
+
 TEST(Dispersion, DrawsDependOnlyOnSeedRunAndParameter) {
   Distribution u;
   u.kind = Distribution::Kind::uniform;

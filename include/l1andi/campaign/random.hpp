@@ -8,8 +8,11 @@
 // purpose, run low word, run high word). One call gives four 32-bit words.
 //   uniform: the top 53 bits of two words, u = (w0·2³² + w1) >> 11 · 2⁻⁵³ ∈ [0, 1);
 //   normal:  Box–Muller on two uniforms, z = √(−2 ln(1 − u₁)) cos(2π u₂) (1 − u₁ ∈ (0, 1], so the
-//            logarithm is finite); the sine branch is not used, so each normal costs one call.
+//            logarithm is finite); normal_at uses the cosine branch only (one call per normal),
+//   normal pair: both branches, (z₁, z₂) = √(−2 ln(1 − u₁)) (cos 2π u₂, sin 2π u₂), two independent
+//            N(0, 1) from one call (the sensor noise, where draws come in bulk).
 
+#include <array>
 #include <cstdint>
 
 namespace l1andi::campaign {
@@ -22,6 +25,9 @@ enum class Purpose : std::uint32_t { dispersion = 1, sensor_noise = 2 };
 double uniform_at(std::uint64_t seed, std::uint64_t run, std::uint32_t purpose,
                   std::uint32_t index);
 double normal_at(std::uint64_t seed, std::uint64_t run, std::uint32_t purpose, std::uint32_t index);
+/// Two independent N(0, 1) at one counter: [0] is normal_at's value, [1] the sine branch.
+std::array<double, 2> normal_pair_at(std::uint64_t seed, std::uint64_t run, std::uint32_t purpose,
+                                     std::uint32_t index);
 
 /// Sequential draws for one (seed, run, purpose): the index advances by one per draw.
 class Stream {
