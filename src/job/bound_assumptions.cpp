@@ -94,7 +94,7 @@ double max_rate_of_change(const sim::SimResult& r, LoggedVector which, double t_
 
 std::vector<AssumptionCheck> bound35_assumptions(const app::ScenarioRun& run,
                                                  const control::RateControllerParams& p,
-                                                 double shift_time_s) {
+                                                 double shift_time_s, double shift_ramp_s) {
   std::vector<AssumptionCheck> out;
   if (run.kind == control::ControllerKind::ndi || run.result.log.empty()) return out;
   const sim::SimResult& r = run.result;
@@ -154,6 +154,11 @@ std::vector<AssumptionCheck> bound35_assumptions(const app::ScenarioRun& run,
 
   // d = 0: the d term of Θ_m with the measured rate of σ (witness σ = δ_pred), the step skipped.
   const double d_meas = max_rate_of_change(r, LoggedVector::predictor_disturbance, shift_time_s);
+  const std::string shift =
+      shift_time_s > 1e29 ? std::string("no CG shift")
+      : shift_ramp_s > 0.0
+          ? "CG shift: ramp over " + num(shift_ramp_s) + " s from " + num(shift_time_s) + " s"
+          : "CG shift: step change only, at " + num(shift_time_s) + " s";
   auto widths = [](const control::Box& b) { return (b.upper - b.lower).squaredNorm(); };
   const double Theta0 = widths(p.lambda_box) + widths(p.theta_box) + widths(p.sigma_box);
   const double Theta_d = 4.0 * p_over_q(p) * p.sigma_box.upper.cwiseAbs().sum() * d_meas;
@@ -165,7 +170,7 @@ std::vector<AssumptionCheck> bound35_assumptions(const app::ScenarioRun& run,
             "Piecewise-constant true parameters (d = 0): steps (the CG shift, command edges) are "
             "allowed; the variation between steps adds at most 10 % to Theta",
             Theta_d <= kDTermFraction * Theta0,
-            "max |d sigma/dt| = " + num(d_meas) + " rad/s outside the step; d term " +
+            shift + "; max |d sigma/dt| = " + num(d_meas) + " rad/s between steps; d term " +
                 num(Theta_d) + " vs Theta " + num(Theta0) + " (" + num(100.0 * Theta_d / Theta0) +
                 " %); (35) with this d: " + num(b_d) + " deg/s",
             {{"max_sigma_rate", d_meas, "rad/s"},

@@ -62,8 +62,10 @@ struct Series {
 // A line plot with axes, ticks, units, a legend and optional dashed horizontal limit lines.
 std::string svg_plot(const std::string& title, const std::string& xlabel, const std::string& ylabel,
                      const std::vector<Series>& series, const std::vector<double>& limits = {},
-                     const std::vector<double>& xlimits = {}) {
-  const double W = 640, H = 260, L = 60, R = 150, T = 24, B = 40;
+                     const std::vector<double>& xlimits = {}, bool compact = false) {
+  // compact: a half-width panel (small multiples) without a legend, same font size.
+  const double W = compact ? 330 : 640, H = compact ? 210 : 260, L = 60, R = compact ? 12 : 150,
+               T = 24, B = 40;
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   for (const Series& s : series) {
     for (std::size_t k = 0; k < s.x.size(); ++k) {
@@ -94,7 +96,8 @@ std::string svg_plot(const std::string& title, const std::string& xlabel, const 
   auto Y = [&](double y) { return H - B - (y - y0) / (y1 - y0) * (H - T - B); };
   std::ostringstream os;
   os.precision(5);
-  os << "<figure><svg xmlns='http://www.w3.org/2000/svg' viewBox='0 0 " << W << ' ' << H
+  os << "<figure" << (compact ? " class='half'" : "")
+     << "><svg xmlns='http://www.w3.org/2000/svg' viewBox='0 0 " << W << ' ' << H
      << "' width='100%' role='img' aria-label='" << esc(title) << "'>";
   os << "<text x='" << L << "' y='16' class='t'>" << esc(title) << "</text>";
   os << "<rect x='" << L << "' y='" << T << "' width='" << W - L - R << "' height='" << H - T - B
@@ -138,6 +141,7 @@ std::string svg_plot(const std::string& title, const std::string& xlabel, const 
       }
       os << "'/>";
     }
+    if (compact) continue;
     const double ly = T + 12 + 14 * static_cast<double>(i);
     os << "<line x1='" << W - R + 8 << "' x2='" << W - R + 28 << "' y1='" << ly << "' y2='" << ly
        << "' stroke='" << kColours[i % 6] << "'/><text x='" << W - R + 32 << "' y='" << ly + 4
@@ -192,7 +196,11 @@ std::string render_html(const nlohmann::json& r, const nlohmann::json& traces) {
        "table{border-collapse:collapse;margin:4px 0 12px}td,th{border:1px solid #999;padding:2px "
        "6px;"
        "font-size:9pt}th{background:#eee}.PASS{color:#060;font-weight:bold}.FAIL{color:#a00;"
-       "font-weight:bold}.INCONCLUSIVE{color:#960;font-weight:bold}svg .t{font:bold 11px "
+       "font-weight:bold}.INCONCLUSIVE{color:#960;font-weight:bold}.reproduced{color:#060}"
+       ".not_reproduced{color:#a00}.not_applicable,.na{color:#777;font-style:italic}"
+       ".held{color:#060}.failed{color:#a00;font-weight:bold}"
+       "figure.half{display:inline-block;width:49%;margin:6px 0;vertical-align:top}"
+       "ul.evidence{font-size:8.5pt}table.claims td{font-size:8.5pt}svg .t{font:bold 11px "
        "sans-serif}"
        "svg .k{font:9px sans-serif}figure{margin:6px 0;page-break-inside:avoid}"
        "h2{page-break-after:avoid;border-bottom:1px solid #999}"
@@ -225,6 +233,23 @@ std::string render_html(const nlohmann::json& r, const nlohmann::json& traces) {
     h << "</td></tr>\n";
   }
   h << "</table>\n";
+  if (r.contains("advisories") && !r.at("advisories").empty()) {
+    h << "<h3>Advisory findings (not requirements)</h3><p>The requirements judge the flown gains "
+         "("
+      << fmt(r.at("flown_gains"))
+      << "). The design file's own gains are not flown; "
+         "what they would give:</p><table><tr><th>ID</th><th>finding</th><th>result</th>"
+         "<th>evidence</th></tr>\n";
+    for (const nlohmann::json& a : r.at("advisories")) {
+      h << "<tr id='" << fmt(a.at("id")) << "'><td>" << fmt(a.at("id")) << "</td><td>"
+        << fmt(a.at("text")) << "</td><td class='"
+        << (a.at("finding") == "would fail" ? "FAIL" : "PASS") << "'>" << fmt(a.at("finding"))
+        << "</td><td>";
+      for (const auto& [k, e] : a.at("evidence").items()) h << esc(k) << " = " << fmt(e) << "; ";
+      h << "</td></tr>\n";
+    }
+    h << "</table>\n";
+  }
 
   h << "<h2>Airframe and trim</h2><p>Model " << fmt(r.at("airframe").at("model")) << ", mass "
     << fmt(r.at("airframe").at("mass_kg")) << " kg. One trim per CG envelope point.</p>"
@@ -281,9 +306,35 @@ std::string render_html(const nlohmann::json& r, const nlohmann::json& traces) {
       << fmt(t.value("evaluations", nlohmann::json())) << " evaluations.</p>\n";
   }
 
-  h << "<h2>Scenarios</h2><p>The paper's claims:";
-  for (const nlohmann::json& c : r.at("paper_claims")) h << " " << fmt(c) << ";";
-  h << "</p>\n";
+  h << "<h2>Scenarios</h2><p>Each scenario is flown by every listed controller with the "
+    << fmt(r.at("flown_gains"))
+    << " gains. The paper's qualitative claims are judged per scenario (reproduced, "
+       "not reproduced, not applicable) on the measured numbers shown, with fixed thresholds. "
+       "Each bound is shown next to the simulated quantity it bounds, with the ratio and "
+       "whether the bound's assumptions held in that run; a bound whose assumptions failed is "
+       "not applicable there.</p>\n";
+  // "measured / bound (ratio, verdict)" of one run for (35) or (42).
+  auto bound_cell = [](const nlohmann::json& run, const nlohmann::json& measured,
+                       const nlohmann::json& bound, const char* ratio_key, const char* verdict_key,
+                       const char* which) {
+    std::ostringstream c;
+    c << fmt(measured) << " / " << fmt(bound);
+    if (run.contains(ratio_key)) {
+      const std::string v = run.at(verdict_key).get<std::string>();
+      c << " (ratio " << fmt(run.at(ratio_key), 3) << ", ";
+      if (v == "not_applicable") {
+        c << "<span class='na'>not applicable: assumption";
+        for (const nlohmann::json& a : run.at("assumptions")) {
+          if (a.at("bound") == which && !a.at("held").get<bool>()) c << " " << fmt(a.at("id"));
+        }
+        c << " failed</span>";
+      } else {
+        c << "<span class='" << (v == "holds" ? "PASS" : "FAIL") << "'>" << esc(v) << "</span>";
+      }
+      c << ")";
+    }
+    return c.str();
+  };
   for (const auto& [name, sc] : r.at("scenarios").items()) {
     const nlohmann::json& set = sc.at("settings");
     h << "<h3 id='scenario-" << esc(name) << "'>" << esc(name) << " — "
@@ -293,31 +344,103 @@ std::string render_html(const nlohmann::json& r, const nlohmann::json& traces) {
          "<th>‖x̂ − x‖ / (35)</th><th>‖x_ref − x‖ / (42)</th><th>least ζ</th></tr>\n";
     for (const nlohmann::json& run : sc.at("runs")) {
       const nlohmann::json& m = run.at("metrics");
-      h << "<tr><td>" << fmt(run.at("controller")) << "</td><td>" << fmt(run.at("status"))
-        << "</td>";
+      h << "<tr id='run-" << esc(name) << "-" << fmt(run.at("controller")) << "'><td>"
+        << fmt(run.at("controller")) << "</td><td>" << fmt(run.at("status")) << "</td>";
       for (const char* c : {"p", "q", "r", "alpha", "phi"}) {
         h << "<td>" << fmt(m.at(c).at("peak_abs_error_after_event")) << "</td>";
       }
       h << "<td>" << fmt(m.at("surface_rate_energy_above_5hz")) << "</td><td>"
-        << fmt(m.at("max_prediction_error")) << " / " << fmt(m.at("bound35")) << "</td><td>"
-        << fmt(m.at("max_reference_deviation_x")) << " / "
-        << fmt(run.value("bound42_x_deg_s", nlohmann::json())) << "</td><td>"
-        << fmt(run.at("closed_loop_min_damping")) << "</td></tr>\n";
+        << bound_cell(run, m.at("max_prediction_error"), m.at("bound35"), "bound35_ratio",
+                      "bound35_verdict", "35")
+        << "</td><td>"
+        << bound_cell(run, m.at("max_reference_deviation_x"),
+                      run.value("bound42_x_deg_s", nlohmann::json()), "bound42_ratio",
+                      "bound42_verdict", "42")
+        << "</td><td>" << fmt(run.at("closed_loop_min_damping")) << "</td></tr>\n";
     }
     h << "</table><p>Errors after " << fmt(set.at("metrics_event_s"))
-      << " s; deg/s for rates, deg for angles; energy in (deg/s)²·s.</p>\n";
+      << " s; deg/s for rates, deg for angles; energy in (deg/s)²·s; bounds in deg/s.</p>\n";
+
+    if (sc.contains("claims")) {
+      h << "<table class='claims'><tr><th>paper claim</th><th>judged</th><th>measured</th>"
+           "<th>rule</th><th>why</th></tr>\n";
+      for (const nlohmann::json& c : sc.at("claims")) {
+        const std::string st = c.at("status").get<std::string>();
+        h << "<tr id='claim-" << esc(name) << "-" << fmt(c.at("id")) << "'><td>"
+          << fmt(c.at("claim")) << "</td><td class='" << esc(st) << "'>" << esc(st) << "</td><td>";
+        for (const nlohmann::json& v : c.at("measured")) {
+          h << esc(v.at("name").get<std::string>()) << " = " << fmt(v.at("value")) << " "
+            << fmt(v.at("unit")) << "; ";
+        }
+        h << "</td><td>" << fmt(c.at("threshold")) << "</td><td>" << fmt(c.at("explanation"))
+          << "</td></tr>\n";
+      }
+      h << "</table>\n";
+    }
+
+    // The bound assumptions: a matrix (assumption × controller), then the evidence of each.
+    std::vector<std::string> ids, texts;
+    for (const nlohmann::json& run : sc.at("runs")) {
+      if (!run.contains("assumptions")) continue;
+      for (const nlohmann::json& a : run.at("assumptions")) {
+        const std::string id = a.at("id").get<std::string>();
+        if (std::find(ids.begin(), ids.end(), id) == ids.end()) {
+          ids.push_back(id);
+          texts.push_back(a.at("text").get<std::string>());
+        }
+      }
+    }
+    if (!ids.empty()) {
+      h << "<table class='assumptions'><tr><th>bound assumption</th>";
+      for (const nlohmann::json& run : sc.at("runs")) {
+        if (!run.at("assumptions").empty()) h << "<th>" << fmt(run.at("controller")) << "</th>";
+      }
+      h << "</tr>\n";
+      for (std::size_t i = 0; i < ids.size(); ++i) {
+        h << "<tr><td>" << esc(ids[i]) << ": " << esc(texts[i]) << "</td>";
+        for (const nlohmann::json& run : sc.at("runs")) {
+          if (run.at("assumptions").empty()) continue;
+          const nlohmann::json* found = nullptr;
+          for (const nlohmann::json& a : run.at("assumptions")) {
+            if (a.at("id") == ids[i]) found = &a;
+          }
+          if (found == nullptr) {
+            h << "<td class='na'>—</td>";
+          } else if (found->at("held").get<bool>()) {
+            h << "<td class='held'>held</td>";
+          } else {
+            h << "<td class='failed'>failed</td>";
+          }
+        }
+        h << "</tr>\n";
+      }
+      h << "</table><ul class='evidence'>";
+      for (const nlohmann::json& run : sc.at("runs")) {
+        for (const nlohmann::json& a : run.at("assumptions")) {
+          h << "<li>" << fmt(run.at("controller")) << " " << fmt(a.at("id")) << " ("
+            << (a.at("held").get<bool>() ? "held" : "failed") << "): " << fmt(a.at("evidence"))
+            << "</li>";
+        }
+      }
+      h << "</ul>\n";
+    }
+
     if (!traces.contains(name)) continue;
     const bool attitude = set.at("loop") == "attitude";
-    const std::vector<std::pair<std::string, std::string>> plots =
-        attitude ? std::vector<std::pair<std::string, std::string>>{{"alpha", "α (deg)"},
-                                                                    {"phi", "φ (deg)"},
-                                                                    {"q", "q (deg/s)"},
-                                                                    {"elevator", "elevator (deg)"}}
-                 : std::vector<std::pair<std::string, std::string>>{{"p", "p (deg/s)"},
-                                                                    {"q", "q (deg/s)"},
-                                                                    {"r", "r (deg/s)"},
-                                                                    {"elevator", "elevator (deg)"},
-                                                                    {"sigma_hat_q", "σ̂_q (deg)"}};
+    using Plots = std::vector<std::pair<std::string, std::string>>;
+    const Plots plots = attitude ? Plots{{"alpha", "α (deg)"},
+                                         {"beta", "β (deg)"},
+                                         {"phi", "φ (deg)"},
+                                         {"q", "q (deg/s)"},
+                                         {"r", "r (deg/s)"},
+                                         {"aileron", "aileron (deg)"},
+                                         {"elevator", "elevator (deg)"},
+                                         {"rudder", "rudder (deg)"}}
+                                 : Plots{{"p", "p (deg/s)"},
+                                         {"q", "q (deg/s)"},
+                                         {"r", "r (deg/s)"},
+                                         {"elevator", "elevator (deg)"},
+                                         {"sigma_hat_q", "σ̂_q (deg)"}};
     for (const auto& [key, label] : plots) {
       std::vector<Series> series;
       for (const auto& [ctl, t] : traces.at(name).items()) {
@@ -327,16 +450,21 @@ std::string render_html(const nlohmann::json& r, const nlohmann::json& traces) {
     }
     std::vector<Series> pe;
     double b35 = NAN;
+    std::string b35_verdict;
     for (const nlohmann::json& run : sc.at("runs")) {
       const std::string ctl = run.at("controller").get<std::string>();
       if (ctl != "l1andi") continue;
       const nlohmann::json& t = traces.at(name).at(ctl);
       pe.push_back({"‖x̂ − x‖∞ (L1-ANDI)", vec(t.at("t")), vec(t.at("prediction_error")), false});
       if (run.at("metrics").at("bound35").is_number()) b35 = run.at("metrics").at("bound35");
+      if (run.contains("bound35_verdict")) b35_verdict = run.at("bound35_verdict");
     }
     if (!pe.empty()) {
-      h << svg_plot(name + ": prediction error and bound (35) (dashed)", "time (s)", "deg/s", pe,
-                    std::isfinite(b35) ? std::vector<double>{b35} : std::vector<double>{});
+      const std::string note = b35_verdict == "not_applicable"
+                                   ? " — bound not applicable in this run (assumptions)"
+                                   : "";
+      h << svg_plot(name + ": prediction error and bound (35) (dashed)" + note, "time (s)", "deg/s",
+                    pe, std::isfinite(b35) ? std::vector<double>{b35} : std::vector<double>{});
     }
   }
 
@@ -367,20 +495,28 @@ std::string render_html(const nlohmann::json& r, const nlohmann::json& traces) {
     h << "</table>\n";
     if (traces.contains("__campaign")) {
       const nlohmann::json& cp = traces.at("__campaign");
+      // Per requirement (in the summary's order, each ID once): the L1-ANDI histogram, an
+      // empirical CDF for every controller flown (small multiples: the baselines' spread would
+      // squeeze L1-ANDI's curve on a shared axis) and the CG-shift scatter, limits dashed.
+      std::vector<std::string> seen;
       for (const nlohmann::json& q : c.at("requirements")) {
-        if (q.at("controller") != "l1andi") continue;
         const std::string id = q.at("id").get<std::string>();
+        if (std::find(seen.begin(), seen.end(), id) != seen.end()) continue;
+        seen.push_back(id);
         if (!cp.at("metrics").contains(id)) continue;
         const nlohmann::json& m = cp.at("metrics").at(id);
         const double limit =
             q.contains("max") ? q.at("max").get<double>() : q.at("min").get<double>();
-        const std::vector<double> v = vec(m.at("l1andi"));
-        h << svg_histogram(
-            id + " (L1-ANDI): " + q.at("metric").get<std::string>() + ", limit dashed",
-            q.at("metric").get<std::string>(), v, limit);
-        std::vector<Series> cdf;
+        const std::string metric = q.at("metric").get<std::string>();
+        h << "<h3 id='campaign-" << esc(id) << "'>" << esc(id) << ": " << esc(metric) << ", limit "
+          << fmt(nlohmann::json(limit)) << " (dashed)</h3>\n";
+        if (m.contains("l1andi")) {
+          h << svg_histogram(id + " (L1-ANDI): " + metric + ", limit dashed", metric,
+                             vec(m.at("l1andi")), limit);
+        }
         for (const auto& [ctl, vals] : m.items()) {
           std::vector<double> sorted = vec(vals);
+          const std::size_t flown = sorted.size();
           sorted.erase(std::remove_if(sorted.begin(), sorted.end(),
                                       [](double x) { return !std::isfinite(x); }),
                        sorted.end());
@@ -388,18 +524,17 @@ std::string render_html(const nlohmann::json& r, const nlohmann::json& traces) {
           Series sr{ctl, {}, {}};
           for (std::size_t k = 0; k < sorted.size(); ++k) {
             sr.x.push_back(sorted[k]);
-            sr.y.push_back(static_cast<double>(k + 1) / static_cast<double>(sorted.size()));
+            sr.y.push_back(static_cast<double>(k + 1) / static_cast<double>(flown));
           }
-          cdf.push_back(sr);
+          h << svg_plot(id + " CDF, " + ctl + " (" + std::to_string(sorted.size()) + " of " +
+                            std::to_string(flown) + " runs)",
+                        metric, "fraction of runs", {sr}, {}, {limit}, true);
         }
-        h << svg_plot(id + ": empirical CDF per controller, limit dashed",
-                      q.at("metric").get<std::string>(), "fraction of runs", cdf, {}, {limit});
         std::vector<Series> scatter;
         for (const auto& [ctl, vals] : m.items()) {
           scatter.push_back({ctl, vec(cp.at("cg_shift_norm_m")), vec(vals), false, true});
         }
-        h << svg_plot(id + ": CG shift |dr| vs the metric", "|dr| (m)",
-                      q.at("metric").get<std::string>(), scatter, {limit});
+        h << svg_plot(id + ": CG shift |dr| vs the metric", "|dr| (m)", metric, scatter, {limit});
       }
     }
   }
@@ -411,6 +546,11 @@ std::string render_html(const nlohmann::json& r, const nlohmann::json& traces) {
                         "host", "threads", "started_utc", "finished_utc"}) {
     h << "<tr><th>" << k << "</th><td>" << fmt(tr.value(k, nlohmann::json())) << "</td></tr>";
   }
+  h << "<tr><th>libraries</th><td id='libraries'>";
+  for (const auto& [lib, ver] : tr.at("libraries").items()) {
+    h << esc(lib) << " " << fmt(ver) << "; ";
+  }
+  h << "</td></tr>";
   h << "</table></body></html>\n";
   return h.str();
 }

@@ -20,6 +20,8 @@
 #include "l1andi/core/version.hpp"
 #include "l1andi/design/json_input.hpp"
 #include "l1andi/design/tuning.hpp"
+#include "l1andi/job/bound_assumptions.hpp"
+#include "l1andi/job/paper_claims.hpp"
 #include "l1andi/report/json_results.hpp"
 #include "l1andi/report/simulation_results.hpp"
 #include "l1andi/report/tune_json.hpp"
@@ -33,6 +35,12 @@
 #endif
 #ifndef L1ANDI_CXX_FLAGS
 #define L1ANDI_CXX_FLAGS "unknown"
+#endif
+#ifndef L1ANDI_NLOPT_VERSION
+#define L1ANDI_NLOPT_VERSION ""
+#endif
+#ifndef L1ANDI_IPOPT_VERSION
+#define L1ANDI_IPOPT_VERSION ""
 #endif
 
 namespace l1andi::job {
@@ -71,7 +79,14 @@ nlohmann::json traceability(const MainJobOptions& o, const design::Design& d, in
           {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
                                 std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
                                 std::to_string(NLOHMANN_JSON_VERSION_PATCH)},
-          {"boost", BOOST_LIB_VERSION}}},
+          {"boost", BOOST_LIB_VERSION},
+          // Build-time versions (CMake: NLopt's package, Ipopt's pkg-config); null if unknown.
+          {"nlopt", std::string(L1ANDI_NLOPT_VERSION).empty()
+                        ? nlohmann::json()
+                        : nlohmann::json(L1ANDI_NLOPT_VERSION)},
+          {"ipopt", std::string(L1ANDI_IPOPT_VERSION).empty()
+                        ? nlohmann::json()
+                        : nlohmann::json(L1ANDI_IPOPT_VERSION)}}},
         {"command_line", o.command_line}, {"design_file", o.design_path},
         {"design_sha256", sha256_hex(slurp(o.design_path))}, {"design_resolved", d.document},
         {"rng", "Philox4x32-10 (Random123), key = campaign seed, counter = (index, purpose, run)"},
@@ -200,7 +215,7 @@ nlohmann::json run_main_job(const MainJobOptions& o) {
                           ? o.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 
-  nlohmann::json report = {{"report_schema_version", 1}};
+  nlohmann::json report = {{"report_schema_version", 2}};
   report["traceability"] = traceability(o, d, threads);
   report["traceability"]["started_utc"] = started;
 
@@ -230,6 +245,9 @@ nlohmann::json run_main_job(const MainJobOptions& o) {
 
   design::Design flown = d;
   std::string flown_gains = "design";
+  // The figures of the gains that are flown: the tuned ones when the tuner converged (or used
+  // its budget on a feasible point), else the design's. The requirements judge these.
+  tune::TuningFigures flown_fig = before;
   if (o.skip_tune) {
     report["tuning"] = {{"skipped", "--skip-tune"}};
   } else {
@@ -240,6 +258,7 @@ nlohmann::json run_main_job(const MainJobOptions& o) {
     if (r.status == tune::TuneStatus::converged || r.status == tune::TuneStatus::max_evaluations) {
       flown = app::with_gains(d, r.after.gains);
       flown_gains = "tuned";
+      flown_fig = r.after;
       report["l1_design_tuned"] = l1_design_json(setup, r.after.gains, r.after);
     }
   }
@@ -249,32 +268,95 @@ nlohmann::json run_main_job(const MainJobOptions& o) {
   const nlohmann::json& flown_l1 =
       report.contains("l1_design_tuned") ? report["l1_design_tuned"] : report["l1_design"];
   std::optional<double> bound42_x_deg_s;
-  if (flown_l1.contains("worst_point_analysis") &&
-      flown_l1["worst_point_analysis"].value("bound42_x", nlohmann::json()).is_number()) {
-    bound42_x_deg_s = flown_l1["worst_point_analysis"]["bound42_x"].get<double>() * kRadToDeg;
+  Bound42Context ctx42;
+  ctx42.theta_b = setup.spec.uncertainty.theta_b;
+  ctx42.sigma_b = setup.spec.uncertainty.sigma_b;
+  ctx42.d_theta = setup.spec.uncertainty.d_theta;
+  ctx42.d_sigma = setup.spec.uncertainty.d_sigma;
+  ctx42.lambda_min = setup.spec.lambda_min;
+  ctx42.condition_upper_envelope = flown_fig.condition_value_upper;
+  if (flown_l1.contains("worst_point_analysis")) {
+    const nlohmann::json& w = flown_l1["worst_point_analysis"];
+    if (w.value("bound42_x", nlohmann::json()).is_number()) {
+      bound42_x_deg_s = w["bound42_x"].get<double>() * kRadToDeg;
+    }
+    ctx42.Theta_mimo = w.value("Theta_mimo", 0.0);
   }
   const app::PreparedDesign prepared = app::prepare(flown);
-  for (const design::ScenarioSpec& s : flown.scenarios) {
-    stage("scenario " + s.name);
+  // Verdict of a bound against its simulated quantity: not_applicable when an assumption failed.
+  auto bound_verdict = [](const nlohmann::json& assumptions, const std::string& bound,
+                          double ratio) {
+    for (const nlohmann::json& a : assumptions) {
+      if (a.at("bound") == bound && !a.at("held").get<bool>()) return "not_applicable";
+    }
+    return ratio < 1.0 ? "holds" : "exceeded";
+  };
+  for (const design::ScenarioSpec& flown_s : flown.scenarios) {
+    stage("scenario " + flown_s.name);
+    design::ScenarioSpec s = flown_s;
+    s.config.log_disturbance = true;  // δ for the bound-assumption checks
     nlohmann::json runs = nlohmann::json::array(), tr = nlohmann::json::object();
+    std::vector<app::ScenarioRun> flown_runs;
+    flown_runs.reserve(s.controllers.size());
     for (control::ControllerKind k : s.controllers) {
-      const app::ScenarioRun run = app::run_scenario(flown, prepared, s, k);
+      flown_runs.push_back(app::run_scenario(flown, prepared, s, k));
+      const app::ScenarioRun& run = flown_runs.back();
       nlohmann::json j = report::scenario_run_json(run);
       const nlohmann::json& m = j.at("metrics");
+      const control::RateControllerParams rate = app::closed_loop_setup(flown, prepared, k).rate;
+      std::vector<AssumptionCheck> checks =
+          bound35_assumptions(run, rate, s.config.shift_time_s, s.config.shift_ramp_s);
+      for (AssumptionCheck& c :
+           bound42_assumptions(run, rate, prepared, ctx42, s.config.shift_time_s)) {
+        checks.push_back(std::move(c));
+      }
+      nlohmann::json aj = nlohmann::json::array();
+      for (const AssumptionCheck& c : checks) {
+        nlohmann::json values = nlohmann::json::object();
+        for (const MeasuredValue& v : c.values) {
+          values[v.name] = {{"value", v.value}, {"unit", v.unit}};
+        }
+        aj.push_back({{"id", c.id},
+                      {"bound", c.bound},
+                      {"text", c.text},
+                      {"held", c.held},
+                      {"evidence", c.evidence},
+                      {"values", values}});
+      }
+      j["assumptions"] = aj;
       if (m.at("bound35").is_number() && m.at("max_prediction_error").is_number()) {
         j["bound35_ratio"] =
             m.at("max_prediction_error").get<double>() / m.at("bound35").get<double>();
+        j["bound35_verdict"] = bound_verdict(aj, "35", j["bound35_ratio"].get<double>());
       }
       // (42): ‖x_ref − x‖∞ ≤ γ1/√Γ at the worst envelope point of the flown gains (deg/s here).
       if (bound42_x_deg_s && m.at("max_reference_deviation_x").is_number()) {
         j["bound42_x_deg_s"] = *bound42_x_deg_s;
         j["bound42_ratio"] = m.at("max_reference_deviation_x").get<double>() / *bound42_x_deg_s;
+        j["bound42_verdict"] = bound_verdict(aj, "42", j["bound42_ratio"].get<double>());
       }
       runs.push_back(j);
       tr[control::to_string(k)] = trace_json(run.result);
     }
+    std::vector<const app::ScenarioRun*> ptrs;
+    for (const app::ScenarioRun& r : flown_runs) ptrs.push_back(&r);
+    nlohmann::json claims = nlohmann::json::array();
+    for (const ClaimJudgement& c : judge_paper_claims(s, ptrs)) {
+      nlohmann::json measured = nlohmann::json::array();
+      for (const MeasuredValue& v : c.measured) {
+        measured.push_back({{"name", v.name}, {"value", v.value}, {"unit", v.unit}});
+      }
+      claims.push_back({{"id", c.id},
+                        {"claim", c.claim},
+                        {"status", to_string(c.status)},
+                        {"measured", measured},
+                        {"threshold", c.threshold},
+                        {"threshold_value", c.threshold_value},
+                        {"explanation", c.explanation}});
+    }
     scenarios[s.name] = {{"settings", report::scenario_json(s, prepared.actuators)},
-                         {"runs", runs}};
+                         {"runs", runs},
+                         {"claims", claims}};
     traces[s.name] = tr;
   }
   report["scenarios"] = scenarios;
@@ -283,24 +365,54 @@ nlohmann::json run_main_job(const MainJobOptions& o) {
                             "L1-ANDI overshoots less than L1 and ANDI",
                             "L1 and MRAC estimates are much larger than L1-ANDI's"};
 
-  nlohmann::json requirements = nlohmann::json::array();
-  const bool condition_ok = before.condition_value_upper <= 1.0 - setup.spec.condition_margin;
+  // REQ-L1-16 and REQ-L1-DAMPING judge the flown gains; the design's own gains, when they are
+  // not the flown ones, are an advisory finding (so a reviewer sees what the paper gains give).
+  nlohmann::json requirements = nlohmann::json::array(), advisories = nlohmann::json::array();
+  const double condition_limit = 1.0 - setup.spec.condition_margin;
+  const std::string gains_words =
+      flown_gains == "tuned" ? "tuned gains (flown)" : "design gains (flown)";
   add_requirement(requirements, "REQ-L1-16",
                   "The L1-norm condition (16) holds with the design margin at every envelope point "
-                  "(certified upper bound of ||H1||_L1 theta_b <= 1 - margin)",
-                  condition_ok ? "PASS" : "FAIL",
-                  {{"condition_value_upper", before.condition_value_upper},
-                   {"limit", 1.0 - setup.spec.condition_margin},
-                   {"worst_point", before.worst_point}});
-  if (setup.spec.zeta_min && before.damping) {
+                  "for the " +
+                      gains_words + " (certified upper bound of ||H1||_L1 theta_b <= 1 - margin)",
+                  flown_fig.condition_value_upper <= condition_limit ? "PASS" : "FAIL",
+                  {{"gains", flown_gains},
+                   {"condition_value_upper", flown_fig.condition_value_upper},
+                   {"limit", condition_limit},
+                   {"worst_point", flown_fig.worst_point}});
+  if (setup.spec.zeta_min && flown_fig.damping) {
     add_requirement(
         requirements, "REQ-L1-DAMPING",
-        "The linearised closed loop (L1-ANDI, design gains) has least damping >= zeta_min",
-        before.damping->damping >= *setup.spec.zeta_min ? "PASS" : "FAIL",
-        {{"damping", before.damping->damping},
-         {"frequency_rad_s", before.damping->frequency_rad_s},
+        "The linearised closed loop (L1-ANDI, " + gains_words + ") has least damping >= zeta_min",
+        flown_fig.damping->damping >= *setup.spec.zeta_min ? "PASS" : "FAIL",
+        {{"gains", flown_gains},
+         {"damping", flown_fig.damping->damping},
+         {"frequency_rad_s", flown_fig.damping->frequency_rad_s},
          {"limit", *setup.spec.zeta_min}});
   }
+  if (flown_gains == "tuned") {
+    const bool c_ok = before.condition_value_upper <= condition_limit;
+    advisories.push_back(
+        {{"id", "ADV-DESIGN-GAINS-16"},
+         {"text", "The design file's own gains (not flown) against condition (16) with the margin"},
+         {"finding", c_ok ? "would pass" : "would fail"},
+         {"evidence",
+          {{"condition_value_upper", before.condition_value_upper}, {"limit", condition_limit}}}});
+    if (setup.spec.zeta_min && before.damping) {
+      const bool z_ok = before.damping->damping >= *setup.spec.zeta_min;
+      advisories.push_back(
+          {{"id", "ADV-DESIGN-GAINS-DAMPING"},
+           {"text",
+            "The design file's own gains (not flown) against the closed-loop damping "
+            "zeta_min of the linearised L1-ANDI loop"},
+           {"finding", z_ok ? "would pass" : "would fail"},
+           {"evidence",
+            {{"damping", before.damping->damping},
+             {"frequency_rad_s", before.damping->frequency_rad_s},
+             {"limit", *setup.spec.zeta_min}}}});
+    }
+  }
+  report["advisories"] = advisories;
   if (flown.campaign) {
     stage("campaign");
     campaign::CampaignSpec c = *flown.campaign;
@@ -376,7 +488,18 @@ nlohmann::json run_main_job(const MainJobOptions& o) {
       "RCAM data marked unconfirmed in airframes.md (e.g. the throttle rate limit) are flagged "
       "`confirmed: false` in the actuator table.",
       "The bounds (35) and (42) do not model actuators, sampling or delay; the campaign and the "
-      "linearised damping do."};
+      "linearised damping do.",
+      "Requirements REQ-L1-16 and REQ-L1-DAMPING judge the gains that are flown: the tuned gains "
+      "when the tuner converged, else the design file's. The design file's own gains are then "
+      "shown as advisory findings (ADV-DESIGN-GAINS-*), not as requirements, so a reviewer sees "
+      "whether the paper's gains would pass.",
+      "The paper's claims are judged per scenario with fixed thresholds (reproduced, "
+      "not_reproduced, not_applicable); a claim is not_applicable where the scenario does not "
+      "fly the controllers it compares or the controller the paper says is better leaves the "
+      "envelope.",
+      "A bound whose assumptions did not hold in a run (see each run's assumptions; the true "
+      "uncertainty is witnessed with lambda = 1, theta = 0, sigma = delta, a sufficient test) is "
+      "reported as not applicable for that run, not as holding."};
   report["traceability"]["finished_utc"] = utc_now();
 
   stage("report");

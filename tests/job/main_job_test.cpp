@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <sstream>
 #include <valijson/adapters/nlohmann_json_adapter.hpp>
 #include <valijson/schema.hpp>
 #include <valijson/schema_parser.hpp>
@@ -23,6 +24,23 @@ namespace fs = std::filesystem;
 
 using l1andi::testing::slurp;
 
+// A JSON number as the HTML prints it (html_report.cpp): integers in full, else 4 significant
+// digits (ostream default float format); `digits` for the places that ask for fewer.
+std::string shown(const nlohmann::json& v, int digits = 4) {
+  if (v.is_number_integer()) return v.dump();
+  std::ostringstream os;
+  os.precision(digits);
+  os << v.get<double>();
+  return os.str();
+}
+
+// The part of `html` from the element with id `id` to the end of its table row.
+std::string row(const std::string& html, const std::string& id) {
+  const std::size_t at = html.find("id='" + id + "'");
+  if (at == std::string::npos) return {};
+  return html.substr(at, html.find("</tr>", at) - at);
+}
+
 TEST(Sha256, FipsTestVectors) {
   EXPECT_EQ(sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
   EXPECT_EQ(sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
@@ -34,7 +52,7 @@ TEST(Sha256, FipsTestVectors) {
 
 class MainJob : public l1andi::testing::TempDirTest {
  protected:
-  nlohmann::json run(const std::vector<design::Override>& extra = {}) {
+  nlohmann::json run(const std::vector<design::Override>& extra = {}, bool tune = false) {
     MainJobOptions o;
     o.design_path = (fs::path(L1ANDI_SOURCE_DIR) / "designs" / "rcam_cruise.json").string();
     for (const char* s : {"cg_shift_wings_level", "rate_commands", "attitude_commands",
@@ -53,7 +71,7 @@ class MainJob : public l1andi::testing::TempDirTest {
     for (const design::Override& e : extra) o.overrides.push_back(e);
     o.out_dir = (dir_ / "report").string();
     o.runs = 3;
-    o.skip_tune = true;
+    o.skip_tune = !tune;
     o.threads = 2;
     o.command_line = "main_job_test";
     return run_main_job(o);
@@ -121,6 +139,87 @@ TEST_F(MainJob, ReportValidatesAgainstItsSchemaAndTheHtmlIsSelfContainedAndConsi
     }
   }
   EXPECT_TRUE(checked42);
+  // Every judged claim of every scenario is a row with its status and each measured number;
+  // every run's bound cells carry the verdict the JSON gives (not applicable when an assumption
+  // failed), and each assumption's evidence is printed.
+  long judged = 0, not_applicable_bounds = 0;
+  for (const auto& [name, sc] : r.at("scenarios").items()) {
+    ASSERT_EQ(sc.at("claims").size(), 8u) << name;
+    for (const nlohmann::json& c : sc.at("claims")) {
+      const std::string tr = row(html, "claim-" + name + "-" + c.at("id").get<std::string>());
+      ASSERT_FALSE(tr.empty()) << name << " " << c.at("id");
+      const std::string st = c.at("status").get<std::string>();
+      EXPECT_NE(tr.find("<td class='" + st + "'>" + st + "</td>"), std::string::npos) << tr;
+      for (const nlohmann::json& m : c.at("measured")) {
+        const std::string text = m.at("name").get<std::string>() + " = " + shown(m.at("value"));
+        EXPECT_NE(tr.find(text), std::string::npos) << text << " in " << tr;
+      }
+      judged += st != "not_applicable";
+    }
+    for (const nlohmann::json& run : sc.at("runs")) {
+      const std::string ctl = run.at("controller").get<std::string>();
+      const std::string tr = row(html, "run-" + name + "-" + ctl);
+      ASSERT_FALSE(tr.empty()) << name << " " << ctl;
+      for (const char* b : {"35", "42"}) {
+        const std::string key = std::string("bound") + b;
+        if (!run.contains(key + "_verdict")) continue;
+        const std::string v = run.at(key + "_verdict");
+        EXPECT_NE(tr.find("(ratio " + shown(run.at(key + "_ratio"), 3) + ", "), std::string::npos)
+            << tr;
+        if (v == "not_applicable") {
+          ++not_applicable_bounds;
+          EXPECT_NE(tr.find("not applicable: assumption"), std::string::npos) << tr;
+          bool failed = false;
+          for (const nlohmann::json& a : run.at("assumptions")) {
+            failed = failed || (a.at("bound") == b && !a.at("held").get<bool>());
+          }
+          EXPECT_TRUE(failed) << name << " " << ctl << " " << b;
+        } else {
+          EXPECT_NE(tr.find(">" + v + "</span>"), std::string::npos) << tr;
+        }
+      }
+      for (const nlohmann::json& a : run.at("assumptions")) {
+        const std::string li = "<li>" + ctl + " " + a.at("id").get<std::string>() + " (" +
+                               (a.at("held").get<bool>() ? "held" : "failed") +
+                               "): " + a.at("evidence").get<std::string>() + "</li>";
+        EXPECT_NE(html.find(li), std::string::npos) << li;
+      }
+      // Every adaptive run carries the (35) checks; NDI none.
+      EXPECT_EQ(run.at("assumptions").empty(), ctl == "ndi") << name << " " << ctl;
+    }
+  }
+  EXPECT_GT(judged, 0);
+  // ANDI and MRAC are unstable with the actuators: the predictor's uncertainty leaves the boxes,
+  // so their (35) is not applicable somewhere (not "holds").
+  EXPECT_GT(not_applicable_bounds, 0);
+  // Scenario (d) plots β, r, aileron and rudder too; the campaign has a CDF per controller.
+  for (const char* label :
+       {"attitude_commands: β (deg)", "attitude_commands: r (deg/s)",
+        "attitude_commands: aileron (deg)", "attitude_commands: rudder (deg)"}) {
+    EXPECT_NE(html.find(std::string("aria-label='") + label + "'"), std::string::npos) << label;
+  }
+  for (const auto& [id, per] : r.at("campaign").at("per_controller").items()) {
+    (void)per;
+    EXPECT_NE(html.find("CDF, " + id + " ("), std::string::npos) << id;
+  }
+  // The optimiser versions of the build, against pkg-config (Ipopt) and the version pattern.
+  const nlohmann::json& libs = r.at("traceability").at("libraries");
+  ASSERT_TRUE(libs.at("nlopt").is_string());
+  EXPECT_TRUE(
+      std::regex_match(libs.at("nlopt").get<std::string>(), std::regex(R"(\d+\.\d+(\.\d+)?)")));
+  const fs::path version_file = dir_ / "ipopt_version.txt";
+  if (std::system(
+          ("pkg-config --modversion ipopt > " + version_file.string() + " 2>/dev/null").c_str()) ==
+      0) {
+    std::string want = slurp(version_file);
+    want.erase(want.find_last_not_of("\n ") + 1);
+    EXPECT_EQ(libs.at("ipopt"), want);
+  }
+  for (const char* lib : {"nlopt", "ipopt"}) {
+    EXPECT_NE(html.find(std::string(lib) + " " + libs.at(lib).get<std::string>() + ";"),
+              std::string::npos)
+        << lib;
+  }
   // One plot per series group of each scenario, plus the bound-(35) plots.
   EXPECT_GE(std::count(html.begin(), html.end(), '\n'), 50);
   std::size_t svgs = 0;
@@ -129,6 +228,45 @@ TEST_F(MainJob, ReportValidatesAgainstItsSchemaAndTheHtmlIsSelfContainedAndConsi
     ++svgs;
   }
   EXPECT_GE(svgs, 4u * 4u);
+}
+
+// With tuning the requirements judge the flown (tuned) gains, which the tuner keeps at ζ ≥ ζ_min;
+// the design file's paper gains (ζ = 0.032 at 28 rad/s, session-2 table) are an advisory that
+// would fail, with the same damping as the design-gain L1 table shows. Both rows are in the HTML.
+TEST_F(MainJob, RequirementsJudgeTheFlownGainsAndThePaperGainsAreAnAdvisory) {
+  const nlohmann::json r = run({}, true);
+  ASSERT_EQ(r.at("flown_gains"), "tuned");
+  const std::string html = slurp(dir_ / "report" / "report.html");
+  const double zeta_min = 0.1;  // designs/rcam_cruise.json /tuning/zeta_min
+  bool damping = false;
+  for (const nlohmann::json& q : r.at("requirements")) {
+    if (q.at("id") != "REQ-L1-DAMPING" && q.at("id") != "REQ-L1-16") continue;
+    EXPECT_EQ(q.at("evidence").at("gains"), "tuned") << q.at("id");
+    if (q.at("id") == "REQ-L1-DAMPING") {
+      damping = true;
+      const double z = q.at("evidence").at("damping");
+      EXPECT_EQ(z, r.at("l1_design_tuned").at("closed_loop_min_damping").get<double>());
+      EXPECT_EQ(q.at("verdict"), z >= zeta_min ? "PASS" : "FAIL");
+    }
+  }
+  EXPECT_TRUE(damping);
+  bool advisory = false;
+  for (const nlohmann::json& a : r.at("advisories")) {
+    if (a.at("id") != "ADV-DESIGN-GAINS-DAMPING") continue;
+    advisory = true;
+    const double z = a.at("evidence").at("damping");
+    EXPECT_EQ(z, r.at("l1_design").at("closed_loop_min_damping").get<double>());
+    EXPECT_NEAR(z, 0.032, 0.005);
+    EXPECT_EQ(a.at("finding"), "would fail");
+    const std::string tr = row(html, "ADV-DESIGN-GAINS-DAMPING");
+    EXPECT_NE(tr.find("would fail"), std::string::npos) << tr;
+    EXPECT_NE(tr.find("damping = " + shown(a.at("evidence").at("damping"))), std::string::npos)
+        << tr;
+  }
+  EXPECT_TRUE(advisory);
+  // The advisory is not a requirement: it does not count in the verdict.
+  for (const nlohmann::json& q : r.at("requirements"))
+    EXPECT_NE(q.at("id"), "ADV-DESIGN-GAINS-DAMPING");
 }
 
 // θ_b so large that ‖H1‖θ_b > 1 − margin: the report says FAIL for REQ-L1-16 (and overall), and

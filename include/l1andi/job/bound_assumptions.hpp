@@ -63,7 +63,7 @@ inline constexpr double kSlowLambdaFraction = 0.1;  ///< of the filter bandwidth
 /// parameters (boxes, Γ, Q, A_m); the run's log must carry δ (SimConfig::log_disturbance).
 std::vector<AssumptionCheck> bound35_assumptions(const app::ScenarioRun& run,
                                                  const control::RateControllerParams& p,
-                                                 double shift_time_s);
+                                                 double shift_time_s, double shift_ramp_s = 0.0);
 
 /// The checks of (42) for a run that flew the reference system. `prepared` gives the airframe
 /// for G1 along the run; `p` the flown controller (K_D, A_m, B_p for L1).
