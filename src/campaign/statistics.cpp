@@ -3,6 +3,9 @@
 #include "l1andi/campaign/statistics.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
+#include <cstdint>
 #include <boost/math/distributions/binomial.hpp>
 #include <cmath>
 #include <limits>
@@ -95,71 +98,169 @@ long quantile_upper_bound_rank(long n, double p, double confidence) {
   return hi;
 }
 
-SampleStatistics compute_statistics(const std::vector<double>& values, double bound_confidence) {
-  require_open_unit(bound_confidence, "bound_confidence");
-  SampleStatistics s;
-  s.bound_confidence = bound_confidence;
+// ── StatisticsPasses ──────────────────────────────────────────────────────────────────────────
 
-  std::vector<double> x;
-  x.reserve(values.size());
-  for (const double v : values) {
-    if (std::isnan(v)) {
-      ++s.undefined;
-    } else {
-      x.push_back(v);
+namespace {
+
+// Order-preserving 64-bit key of a non-NaN double: for x < y (IEEE order) key(x) < key(y).
+// Positive values (sign bit 0) get the sign bit set; negative ones are complemented, so larger
+// magnitudes sort lower. −0 is taken as +0 (they compare equal; the key must not split them).
+std::uint64_t order_key(double x) {
+  const std::uint64_t bits = std::bit_cast<std::uint64_t>(x == 0.0 ? 0.0 : x);
+  return (bits >> 63) != 0 ? ~bits : bits | (std::uint64_t{1} << 63);
+}
+double from_order_key(std::uint64_t key) {
+  const std::uint64_t bits = (key >> 63) != 0 ? key & ~(std::uint64_t{1} << 63) : ~key;
+  return std::bit_cast<double>(bits);
+}
+
+constexpr int kDigitBits = 8;
+constexpr int kDigits = 64 / kDigitBits;  // digit passes
+constexpr std::size_t kBins = std::size_t{1} << kDigitBits;
+
+// Radix selection of the order statistic x_(rank) (1-based) among the values of one series.
+// After d digit passes the top d·8 bits of its key are known (`prefix`), and `rank` is its rank
+// among the values that share them.
+struct Selection {
+  long wanted = 0;  // the rank asked for; 0: not wanted
+  long rank = 0;    // its rank among the values that share `prefix`
+  std::uint64_t prefix = 0;
+  int known_bits = 0;
+  std::array<long, kBins> bins{};
+
+  void add(std::uint64_t key) {
+    if (known_bits > 0 && (key >> (64 - known_bits)) != prefix) return;
+    ++bins[(key >> (64 - known_bits - kDigitBits)) & (kBins - 1)];
+  }
+  void end_digit() {
+    std::size_t d = 0;
+    while (d < kBins && rank > bins[d]) rank -= bins[d++];
+    if (d == kBins) {
+      throw Error("statistics", "StatisticsPasses: the records changed between passes");
+    }
+    prefix = (prefix << kDigitBits) | d;
+    known_bits += kDigitBits;
+    bins.fill(0);
+  }
+};
+
+}  // namespace
+
+struct StatisticsPasses::Series {
+  long n = 0, undefined = 0;
+  CompensatedSum sum, d1, d2;
+  double mean = kNaN, min = kNaN, max = kNaN;
+  // p50, p95, p99, the 95 % and 99 % quantile bounds.
+  std::array<Selection, 5> select;
+};
+
+StatisticsPasses::StatisticsPasses(std::size_t series, double bound_confidence)
+    : series_(series), bound_confidence_(bound_confidence) {
+  require_open_unit(bound_confidence, "bound_confidence");
+}
+StatisticsPasses::~StatisticsPasses() = default;
+StatisticsPasses::StatisticsPasses(StatisticsPasses&&) noexcept = default;
+StatisticsPasses& StatisticsPasses::operator=(StatisticsPasses&&) noexcept = default;
+
+void StatisticsPasses::add(std::size_t series, double value) {
+  Series& s = series_.at(series);
+  if (std::isnan(value)) {
+    if (pass_ == 0) ++s.undefined;
+    return;
+  }
+  if (pass_ == 0) {
+    if (s.n == 0 || value < s.min) s.min = value;
+    if (s.n == 0 || value > s.max) s.max = value;
+    ++s.n;
+    s.sum.add(value);
+    return;
+  }
+  if (pass_ == 1 && s.n >= 2) {
+    // The corrected two-pass variance (Σd² − (Σd)²/n)/(n − 1), d = x − mean (Chan, Golub &
+    // LeVeque 1983), in index order.
+    const double d = value - s.mean;
+    s.d1.add(d);
+    s.d2.add(d * d);
+  }
+  const std::uint64_t key = order_key(value);
+  for (Selection& sel : s.select) {
+    if (sel.wanted > 0) sel.add(key);
+  }
+}
+
+bool StatisticsPasses::next_pass() {
+  if (done_) return false;
+  if (pass_ == 0) {
+    for (Series& s : series_) {
+      if (s.n == 0) continue;
+      s.mean = s.sum.value() / static_cast<double>(s.n);
+      const long ranks[5] = {nearest_rank(s.n, 50), nearest_rank(s.n, 95), nearest_rank(s.n, 99),
+                             quantile_upper_bound_rank(s.n, 0.95, bound_confidence_),
+                             quantile_upper_bound_rank(s.n, 0.99, bound_confidence_)};
+      for (std::size_t i = 0; i < 5; ++i) s.select[i].wanted = s.select[i].rank = ranks[i];
+    }
+  } else {
+    for (Series& s : series_) {
+      for (Selection& sel : s.select) {
+        if (sel.wanted > 0) sel.end_digit();
+      }
     }
   }
-  const long n = static_cast<long>(x.size());
-  s.count = n;
+  ++pass_;
+  done_ = pass_ > kDigits;
+  return !done_;
+}
 
+SampleStatistics StatisticsPasses::result(std::size_t series) const {
+  if (!done_) throw Error("statistics", "StatisticsPasses::result before the last pass");
+  const Series& t = series_.at(series);
+  SampleStatistics s;
+  s.bound_confidence = bound_confidence_;
+  s.count = t.n;
+  s.undefined = t.undefined;
   const auto runs_needed = [&](double p) {
-    return smallest_run_count(p, bound_confidence, [&](long m) {
-      return quantile_upper_bound_rank(m, p, bound_confidence) > 0;
+    return smallest_run_count(p, bound_confidence_, [&](long m) {
+      return quantile_upper_bound_rank(m, p, bound_confidence_) > 0;
     });
   };
   s.p95_bound_runs_needed = runs_needed(0.95);
   s.p99_bound_runs_needed = runs_needed(0.99);
-
-  if (n == 0) {
+  if (t.n == 0) {
     s.mean = s.sd = s.min = s.max = s.p50 = s.p95 = s.p99 = kNaN;
     s.p95_upper_bound = s.p99_upper_bound = kNaN;
     return s;
   }
-
-  // Moments in index order: mean, then the corrected two-pass variance
-  // (Σd² − (Σd)²/n)/(n − 1) with d = x − mean (Chan, Golub & LeVeque 1983).
-  CompensatedSum sum;
-  for (const double v : x) sum.add(v);
-  s.mean = sum.value() / static_cast<double>(n);
-  if (n >= 2) {
-    CompensatedSum sd1, sd2;
-    for (const double v : x) {
-      const double d = v - s.mean;
-      sd1.add(d);
-      sd2.add(d * d);
-    }
-    const double d1 = sd1.value();
-    const double ss = sd2.value() - d1 * d1 / static_cast<double>(n);
-    s.sd = std::sqrt(std::max(0.0, ss) / static_cast<double>(n - 1));
-    if (std::isnan(ss)) s.sd = kNaN;
+  s.mean = t.mean;
+  if (t.n >= 2) {
+    const double d1 = t.d1.value();
+    const double ss = t.d2.value() - d1 * d1 / static_cast<double>(t.n);
+    s.sd = std::isnan(ss) ? kNaN : std::sqrt(std::max(0.0, ss) / static_cast<double>(t.n - 1));
   } else {
     s.sd = kNaN;
   }
-
-  // Order statistics (no NaN left, so operator< is a strict weak order).
-  std::sort(x.begin(), x.end());
-  const auto order_stat = [&](long k) { return x[static_cast<std::size_t>(k - 1)]; };
-  s.min = x.front();
-  s.max = x.back();
-  s.p50 = order_stat(nearest_rank(n, 50));
-  s.p95 = order_stat(nearest_rank(n, 95));
-  s.p99 = order_stat(nearest_rank(n, 99));
-
-  s.p95_bound_rank = quantile_upper_bound_rank(n, 0.95, bound_confidence);
-  s.p99_bound_rank = quantile_upper_bound_rank(n, 0.99, bound_confidence);
-  s.p95_upper_bound = s.p95_bound_rank > 0 ? order_stat(s.p95_bound_rank) : kNaN;
-  s.p99_upper_bound = s.p99_bound_rank > 0 ? order_stat(s.p99_bound_rank) : kNaN;
+  const auto selected = [&](int i) {
+    return t.select[static_cast<std::size_t>(i)].known_bits == 64
+               ? from_order_key(t.select[static_cast<std::size_t>(i)].prefix)
+               : kNaN;
+  };
+  s.min = t.min;
+  s.max = t.max;
+  s.p50 = selected(0);
+  s.p95 = selected(1);
+  s.p99 = selected(2);
+  s.p95_bound_rank = t.select[3].wanted;
+  s.p99_bound_rank = t.select[4].wanted;
+  s.p95_upper_bound = s.p95_bound_rank > 0 ? selected(3) : kNaN;
+  s.p99_upper_bound = s.p99_bound_rank > 0 ? selected(4) : kNaN;
   return s;
+}
+
+SampleStatistics compute_statistics(const std::vector<double>& values, double bound_confidence) {
+  StatisticsPasses passes(1, bound_confidence);
+  do {
+    for (const double v : values) passes.add(0, v);
+  } while (passes.next_pass());
+  return passes.result(0);
 }
 
 double clopper_pearson_lower(long runs, long passes, double confidence) {

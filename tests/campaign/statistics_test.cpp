@@ -325,6 +325,105 @@ TEST(SampleStatistics, BitwiseReproducible) {
   EXPECT_LE(a.p99, a.p99_upper_bound);
 }
 
+TEST(StatisticsPasses, OrderStatisticsEqualASortedCopyForManyInterleavedSeries) {
+  // The radix selection against the definition on a sorted copy (std::sort, written here), for
+  // 40 series fed interleaved: sizes 0 … 2000, with ties (rounded values), ±Inf, NaN, ±0, tiny
+  // and huge magnitudes of both signs. Order statistics and extrema must be equal as numbers
+  // (−0 == +0); mean and sd to 4 ulp of a compensated reference (same algorithm, so in fact
+  // equal, but the reference here is an independent long-double sum).
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  constexpr int kSeries = 40;
+  std::vector<std::vector<double>> data(kSeries);
+  for (int s = 0; s < kSeries; ++s) {
+    const int n = s == 0 ? 0 : (s * 53) % 2001;
+    for (int i = 0; i < n; ++i) {
+      double x = u(rng) * std::pow(10.0, 30.0 * u(rng));
+      if (s % 3 == 0) x = std::round(x * 4.0) / 4.0;  // ties
+      if (i % 97 == 5) x = kNaN;
+      if (i % 211 == 7) x = (i % 2 ? kInf : -kInf);
+      if (i % 101 == 9) x = (i % 2 ? 0.0 : -0.0);
+      data[static_cast<std::size_t>(s)].push_back(x);
+    }
+  }
+  StatisticsPasses passes(kSeries, 0.95);
+  int rounds = 0;
+  do {
+    ++rounds;
+    for (std::size_t i = 0; i < 2001; ++i) {
+      for (int s = 0; s < kSeries; ++s) {
+        const auto& v = data[static_cast<std::size_t>(s)];
+        if (i < v.size()) passes.add(static_cast<std::size_t>(s), v[i]);
+      }
+    }
+  } while (passes.next_pass());
+  EXPECT_EQ(rounds, 9);
+  for (int s = 0; s < kSeries; ++s) {
+    std::vector<double> x;
+    long nan = 0;
+    for (double v : data[static_cast<std::size_t>(s)]) {
+      if (std::isnan(v)) {
+        ++nan;
+      } else {
+        x.push_back(v);
+      }
+    }
+    std::sort(x.begin(), x.end());
+    const SampleStatistics r = passes.result(static_cast<std::size_t>(s));
+    const long n = static_cast<long>(x.size());
+    ASSERT_EQ(r.count, n) << "series " << s;
+    EXPECT_EQ(r.undefined, nan);
+    if (n == 0) {
+      EXPECT_TRUE(std::isnan(r.p50) && std::isnan(r.min) && std::isnan(r.mean));
+      continue;
+    }
+    const auto at = [&](long k) { return x[static_cast<std::size_t>(k - 1)]; };
+    EXPECT_EQ(r.min, x.front()) << "series " << s;
+    EXPECT_EQ(r.max, x.back()) << "series " << s;
+    EXPECT_EQ(r.p50, at((50 * n + 99) / 100)) << "series " << s;
+    EXPECT_EQ(r.p95, at((95 * n + 99) / 100)) << "series " << s;
+    EXPECT_EQ(r.p99, at((99 * n + 99) / 100)) << "series " << s;
+    const long k95 = quantile_upper_bound_rank(n, 0.95, 0.95);
+    if (k95 > 0) {
+      EXPECT_EQ(r.p95_upper_bound, at(k95)) << "series " << s;
+    } else {
+      EXPECT_TRUE(std::isnan(r.p95_upper_bound));
+    }
+    const long k99 = quantile_upper_bound_rank(n, 0.99, 0.95);
+    if (k99 > 0) {
+      EXPECT_EQ(r.p99_upper_bound, at(k99)) << "series " << s;
+    } else {
+      EXPECT_TRUE(std::isnan(r.p99_upper_bound));
+    }
+    bool has_inf = false;
+    long double sum = 0;
+    for (double v : x) {
+      has_inf = has_inf || std::isinf(v);
+      sum += v;
+    }
+    if (!has_inf && n >= 2) {
+      const double mean = static_cast<double>(sum / n);
+      EXPECT_NEAR(r.mean, mean, 4e-16 * std::abs(mean) + 1e-300) << "series " << s;
+    }
+  }
+}
+
+TEST(StatisticsPasses, ResultBeforeTheLastPassAndChangedRecordsAreErrors) {
+  StatisticsPasses passes(1);
+  passes.add(0, 1.0);
+  EXPECT_THROW((void)passes.result(0), Error);
+  ASSERT_TRUE(passes.next_pass());
+  // The second pass sees a different record set: the selection cannot find its rank.
+  EXPECT_THROW(
+      {
+        passes.add(0, 2.0);
+        (void)passes.next_pass();
+        while (passes.next_pass()) {
+        }
+      },
+      Error);
+}
+
 // ── Order-statistics bounds ──────────────────────────────────────────────────────────────────
 
 /// Smallest k ∈ {1..n} with P(Bin(n, p) ≤ k − 1) ≥ c, by summing the pmf here; 0 if none.

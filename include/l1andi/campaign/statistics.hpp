@@ -53,6 +53,7 @@
 //                  then adjusted by ±1 against the very Boost bound used for the verdict, so a
 //                  campaign of success_run_n runs without a failure always gets PASS.
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -77,6 +78,41 @@ struct SampleStatistics {
 /// quantile bounds. Throws l1andi::Error for a confidence outside (0, 1).
 SampleStatistics compute_statistics(const std::vector<double>& values,
                                     double bound_confidence = 0.95);
+
+/// compute_statistics for many series at once, in memory independent of their lengths (a
+/// campaign's summary: peak memory flat in the number of runs). The caller feeds the records
+/// (series, value) of all series in one fixed order, then calls next_pass(), and replays the
+/// same records in the same order as long as next_pass() returns true (9 passes in all):
+///   pass 1         count, NaNs, compensated sum (→ mean), min, max;
+///   pass 2         the two-pass variance terms, and the first radix digit of each order
+///                  statistic needed (p50, p95, p99 and the two quantile bounds);
+///   passes 2 … 9   exact radix selection of those order statistics on the 64-bit
+///                  order-preserving key of the value, 8 bits per pass (256 counters per
+///                  order statistic: 10 KiB per series whatever the count).
+/// The results are exactly compute_statistics's (the same sums in the same order, the same
+/// order statistics), except that −0 and +0 compare equal and the selection reports +0.
+class StatisticsPasses {
+ public:
+  /// `series` series; bound_confidence ∈ (0, 1) as for compute_statistics (else throws).
+  StatisticsPasses(std::size_t series, double bound_confidence = 0.95);
+  ~StatisticsPasses();
+  StatisticsPasses(StatisticsPasses&&) noexcept;
+  StatisticsPasses& operator=(StatisticsPasses&&) noexcept;
+
+  /// One record of the current pass; series < the count given to the constructor.
+  void add(std::size_t series, double value);
+  /// Ends the pass; true when the records must be fed once more.
+  bool next_pass();
+  /// The statistics of one series, once next_pass() has returned false.
+  SampleStatistics result(std::size_t series) const;
+
+ private:
+  struct Series;
+  std::vector<Series> series_;
+  double bound_confidence_;
+  int pass_ = 0;
+  bool done_ = false;
+};
 
 /// Nearest-rank rank k = max(1, ⌈percent·n/100⌉) in integers; n ≥ 1, percent ∈ [0, 100].
 long nearest_rank(long n, int percent);
