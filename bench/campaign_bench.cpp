@@ -7,7 +7,15 @@
 //   build/bench/l1andi_campaign_bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
+#include <atomic>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <new>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "l1andi/app/scenario_run.hpp"
 #include "l1andi/campaign/campaign.hpp"
@@ -61,6 +69,77 @@ void BM_Campaign(benchmark::State& state) {
 }
 BENCHMARK(BM_Campaign)->Args({1, 40})->Args({2, 40})->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// ── Peak heap of the summary against the number of runs (issue 6: memory flat in N) ──────────
+// Every operator new of this binary is counted (size stored in front of the block), so the peak
+// of live heap bytes during summarise() is measured exactly, not sampled.
+std::atomic<long long> g_live_bytes{0}, g_peak_bytes{0};
+
+// A log of N runs: the header and 3 real run lines of the shipped campaign (all 5 controllers),
+// repeated with increasing run indices.
+std::string synthetic_log(long runs) {
+  static const std::vector<std::string> base = [] {
+    const fs::path dir = fs::temp_directory_path() / "l1andi_summary_bench_seed";
+    fs::remove_all(dir);
+    campaign::CampaignSpec c = *shipped().campaign;
+    c.runs = 3;
+    campaign::CampaignOptions o;
+    o.out_dir = dir.string();
+    o.threads = 2;
+    (void)campaign::run_campaign(shipped(), c, o);
+    std::ifstream in(dir / "runs.jsonl");
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    fs::remove_all(dir);
+    return lines;
+  }();
+  const fs::path path = fs::temp_directory_path() / ("l1andi_summary_bench_" +
+                                                     std::to_string(runs) + ".jsonl");
+  std::ofstream out(path);
+  out << base.at(0) << '\n';
+  for (long r = 0; r < runs; ++r) {
+    nlohmann::json j = nlohmann::json::parse(base.at(1 + static_cast<std::size_t>(r % 3)));
+    j["run"] = r;
+    out << j.dump() << '\n';
+  }
+  return path.string();
+}
+
+void BM_SummaryPeakHeap(benchmark::State& state) {
+  const long runs = state.range(0);
+  const std::string path = synthetic_log(runs);
+  campaign::CampaignSpec c = *shipped().campaign;
+  c.runs = runs;
+  long long peak = 0;
+  for (auto _ : state) {
+    const long long before = g_live_bytes.load();
+    g_peak_bytes.store(before);
+    benchmark::DoNotOptimize(campaign::summarise(path, shipped(), c));
+    peak = g_peak_bytes.load() - before;
+  }
+  fs::remove(path);
+  state.counters["peak_heap_MiB"] = static_cast<double>(peak) / (1024.0 * 1024.0);
+  state.counters["runs"] = static_cast<double>(runs);
+}
+BENCHMARK(BM_SummaryPeakHeap)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(1);
+
 }  // namespace
+
+void* operator new(std::size_t n) {
+  void* p = std::malloc(n + 16);
+  if (p == nullptr) throw std::bad_alloc();
+  *static_cast<std::size_t*>(p) = n;
+  const long long live = g_live_bytes += static_cast<long long>(n);
+  long long peak = g_peak_bytes.load();
+  while (live > peak && !g_peak_bytes.compare_exchange_weak(peak, live)) {
+  }
+  return static_cast<char*>(p) + 16;
+}
+void operator delete(void* p) noexcept {
+  if (p == nullptr) return;
+  char* base = static_cast<char*>(p) - 16;
+  g_live_bytes -= static_cast<long long>(*reinterpret_cast<std::size_t*>(base));
+  std::free(base);
+}
+void operator delete(void* p, std::size_t) noexcept { operator delete(p); }
 
 BENCHMARK_MAIN();
