@@ -13,9 +13,34 @@ endif()
 
 option(L1ANDI_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(L1ANDI_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# Hardening (issue 8; README "Error policy" and "Tests"). scripts/test turns them on in CI.
+option(L1ANDI_WERROR "Treat warnings in the project's own code as errors" OFF)
+option(L1ANDI_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(L1ANDI_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; implies sanitizers)" OFF)
 
 # Bitwise-reproducible floating point: no FMA contraction, no -march=native.
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+if(L1ANDI_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(L1ANDI_SANITIZE)
+  # Every error stops the program (no recovery), so ctest sees a failure; frame pointers give
+  # usable stack traces. Run with ASAN_OPTIONS=halt_on_error=1, UBSAN_OPTIONS=halt_on_error=1.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g1)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(L1ANDI_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "L1ANDI_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  # The libraries are instrumented for coverage; only the fuzz executables link libFuzzer's main.
+  # -Wno-unknown-warning-option: the GCC-only -Wno-… flags of the JSON targets.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g1 -Wno-unknown-warning-option)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 
 # ---- Dependencies (all Debian 12 packages; see README "Dependencies") ---------------------
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -128,11 +153,18 @@ target_link_libraries(l1andi_app PUBLIC l1andi_design l1andi_sim)
 
 # Monte Carlo campaigns (issue 6): the runner (threads, runs.jsonl, resume, shards, merge) and
 # the statistics (Boost.Math Clopper-Pearson).
+# The campaign-log reader (runs.jsonl is outside data: fuzzed, tests/fuzz) on its own, so that
+# the fuzz build needs only the design layer.
+add_library(l1andi_campaign_log
+  src/campaign/run_log.cpp)
+target_link_libraries(l1andi_campaign_log PUBLIC l1andi_design)
+target_compile_options(l1andi_campaign_log PRIVATE -Wno-array-bounds -Wno-restrict
+                       -Wno-stringop-overflow)
 add_library(l1andi_campaign
   src/campaign/runner.cpp
   src/campaign/statistics.cpp)
 target_link_libraries(l1andi_campaign PUBLIC l1andi_app l1andi_report l1andi_campaign_spec
-                      Boost::headers Threads::Threads)
+                      l1andi_campaign_log Boost::headers Threads::Threads)
 target_compile_options(l1andi_campaign PRIVATE -Wno-array-bounds -Wno-restrict -Wno-stringop-overflow)
 
 # The main job (issue 7): every stage from design to report.json and report.html. The git commit
@@ -163,6 +195,7 @@ target_compile_options(l1andi_job PRIVATE -Wno-array-bounds -Wno-restrict -Wno-s
 
 # The `report` layer: JSON results and atomic output files. Only it writes documents.
 add_library(l1andi_report
+  src/report/json_checks.cpp
   src/report/json_results.cpp
   src/report/simulation_results.cpp
   src/report/tune_json.cpp)
@@ -191,4 +224,7 @@ if(L1ANDI_BUILD_TESTS)
 endif()
 if(L1ANDI_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(L1ANDI_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

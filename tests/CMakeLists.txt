@@ -95,3 +95,14 @@ l1andi_add_test(job_tests
   job/bound_assumptions_test.cpp)
 target_link_libraries(job_tests PRIVATE l1andi_job valijson)
 target_compile_options(job_tests PRIVATE -Wno-array-bounds -Wno-restrict -Wno-stringop-overflow)
+
+# Hardening (issue 8): hostile inputs and fuzz regressions, property tests over random inputs,
+# the CLI on mutated files, escaping and the NaN policy of the report.
+l1andi_add_test(hardening_tests
+  hardening/hostile_input_test.cpp
+  hardening/random_property_test.cpp
+  hardening/cli_hardening_test.cpp
+  hardening/report_escaping_test.cpp)
+add_dependencies(hardening_tests l1andi)
+target_link_libraries(hardening_tests PRIVATE l1andi_design l1andi_campaign_log l1andi_report
+                      l1andi_app l1andi_job)

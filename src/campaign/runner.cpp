@@ -14,6 +14,7 @@
 
 #include "l1andi/app/scenario_run.hpp"
 #include "l1andi/campaign/campaign.hpp"
+#include "l1andi/campaign/run_log.hpp"
 #include "l1andi/campaign/statistics.hpp"
 #include "l1andi/core/error.hpp"
 #include "l1andi/core/version.hpp"
@@ -68,46 +69,6 @@ void flatten(const nlohmann::json& j, const std::string& prefix,
       out.emplace_back(p, kNaN);
     }
   }
-}
-
-struct Lines {
-  nlohmann::json header;
-  std::vector<std::string> runs;  // the run lines, in file order
-  std::uintmax_t good_bytes = 0;  // length of the file up to the last complete line
-};
-
-// Reads a runs.jsonl: header, then complete lines; a torn last line (no newline, or not JSON) is
-// dropped (`good_bytes` tells where it started).
-Lines read_lines(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw design::InputError(path, "", "cannot read the campaign log");
-  Lines out;
-  std::string line;
-  std::uintmax_t offset = 0;
-  bool first = true;
-  while (std::getline(in, line)) {
-    const bool complete = !in.eof();  // getline stopped at a '\n'
-    if (!complete) break;
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(line);
-    } catch (const nlohmann::json::exception&) {
-      break;  // torn or corrupt: everything from here is dropped
-    }
-    if (first) {
-      if (!j.contains("header")) {
-        throw design::InputError(path, "", "line 1 is not a campaign header");
-      }
-      out.header = j.at("header");
-      first = false;
-    } else {
-      out.runs.push_back(line);
-    }
-    offset += line.size() + 1;
-    out.good_bytes = offset;
-  }
-  if (first) throw design::InputError(path, "", "no campaign header (empty or torn file)");
-  return out;
 }
 
 }  // namespace
@@ -276,7 +237,7 @@ nlohmann::json dispersion_table(const design::Design& d, const CampaignSpec& c) 
 
 nlohmann::json summarise(const std::string& runs_jsonl, const design::Design& d,
                          const CampaignSpec& c) {
-  const Lines lines = read_lines(runs_jsonl);
+  const RunLog lines = read_run_log(runs_jsonl);
   const std::vector<control::ControllerKind> kinds = campaign_controllers(d, c);
   struct PerController {
     std::map<std::string, long> status;
@@ -414,7 +375,7 @@ nlohmann::json run_campaign(const design::Design& d, const CampaignSpec& c,
     if (!o.resume) {
       throw design::InputError(path, "", "a campaign log exists: use --resume, or another -o");
     }
-    const Lines lines = read_lines(path);
+    const RunLog lines = read_run_log(path);
     if (lines.header != header) {
       throw design::InputError(
           path, "", "the log's header does not match this campaign: " + lines.header.dump());
@@ -503,7 +464,7 @@ nlohmann::json merge_campaigns(const std::vector<std::string>& dirs, const std::
   std::map<long, std::string> runs;
   for (const std::string& dir : dirs) {
     const std::string path = (fs::path(dir) / "runs.jsonl").string();
-    Lines lines = read_lines(path);
+    RunLog lines = read_run_log(path);
     nlohmann::json h = lines.header;
     h.erase("shard");
     if (h != header) {

@@ -24,7 +24,7 @@ design::Design load(const std::string& path, const std::vector<std::string>& set
 campaign::CampaignSpec spec_of(const design::Design& d, const CampaignOptionsCli& o) {
   campaign::CampaignSpec c = *d.campaign;
   if (o.runs) {
-    if (*o.runs < 1) throw design::InputError("--runs", "", "expected a number of runs >= 1");
+    check_run_count(*o.runs, o.force);
     c.runs = *o.runs;
   }
   if (o.seed) c.seed = *o.seed;
@@ -82,6 +82,7 @@ CLI::App* add_campaign_command(CLI::App& app, CampaignOptionsCli& o) {
                   "run the K-th of N disjoint slices (runs i with i mod N = K); default from "
                   "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT when set");
   cmd->add_flag("--resume", o.resume, "continue an interrupted campaign in the same folder");
+  cmd->add_flag("--force", o.force, "allow --runs above 100000");
   one_value_each(cmd->add_option("--controller", o.controllers,
                                  "controllers to fly (repeatable; default all)"))
       ->check(CLI::IsMember({"l1andi", "ndi", "andi", "l1", "mrac", "all"}));
@@ -99,6 +100,7 @@ CLI::App* add_merge_command(CLI::App& app, CampaignOptionsCli& o) {
   cmd->add_option("DIRS", o.merge_dirs, "shard folders")->required();
   cmd->add_option("-o,--output", o.output_dir, "merged folder")->required();
   cmd->add_option("--runs", o.runs, "as given to the shards");
+  cmd->add_flag("--force", o.force, "as given to the shards");
   cmd->add_option("--seed", o.seed, "as given to the shards");
   one_value_each(cmd->add_option("--controller", o.controllers, "as given to the shards"))
       ->check(CLI::IsMember({"l1andi", "ndi", "andi", "l1", "mrac", "all"}));

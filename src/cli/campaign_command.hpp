@@ -15,6 +15,7 @@ struct CampaignOptionsCli {
   std::optional<unsigned long long> seed;
   int threads = 0;
   bool resume = false;
+  bool force = false;  ///< allow --runs above kMaxRunsWithoutForce
 };
 
 CLI::App* add_campaign_command(CLI::App& app, CampaignOptionsCli& o);

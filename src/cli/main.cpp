@@ -1,9 +1,12 @@
-// l1andi — command-line front end. Exit codes: 0 success; 1 internal error; 2 bad input or
-// usage (one line on stderr naming the file, the JSON pointer and what was expected; nothing on
-// stdout). CLI11's own codes (100-127) are mapped onto this scheme.
+// l1andi — command-line front end. Exit codes (README "Error policy"): 0 success; 1 reserved
+// for a failed verdict; 2 bad input or usage (one line on stderr naming the file, the JSON
+// pointer and what was expected; nothing on stdout); 3 internal failure (a bug, or the machine
+// ran out of memory). CLI11's own codes (100-127) are mapped onto this scheme. No exception
+// leaves main().
 
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <new>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -20,6 +23,7 @@
 #include "l1andi/design/lti_files.hpp"
 #include "l1andi/lti/hinf_norm.hpp"
 #include "l1andi/lti/l1_norm.hpp"
+#include "l1andi/report/json_checks.hpp"
 #include "l1andi/report/json_results.hpp"
 #include "run_command.hpp"
 #include "simulate_command.hpp"
@@ -28,8 +32,8 @@
 namespace {
 
 constexpr int kExitOk = 0;
-constexpr int kExitInternal = 1;
 constexpr int kExitBadInput = 2;
+constexpr int kExitInternal = 3;
 
 struct CommonOptions {
   std::string input;
@@ -60,7 +64,7 @@ void add_common(CLI::App* cmd, CommonOptions& o, const std::string& what) {
 }
 
 void emit(const CommonOptions& o, const nlohmann::json& j) {
-  const std::string text = j.dump(2) + "\n";
+  const std::string text = l1andi::report::dump_finite(j) + "\n";  // NaN policy: no silent null
   if (o.output.empty()) {
     std::cout << text;
   } else {
@@ -165,7 +169,7 @@ int run_trim(const TrimOptions& o) {
   nlohmann::json j = report::trim_json(*model, rq, r, lin ? &*lin : nullptr);
   j["design"] = o.design;
   j["actuators"] = report::actuators_json(actuators);
-  const std::string text = j.dump(2) + "\n";
+  const std::string text = report::dump_finite(j) + "\n";
   if (o.output.empty()) {
     std::cout << text;
   } else {
@@ -235,6 +239,14 @@ int main(int argc, char** argv) {
   CLI::App* campaign_cmd = l1andi::cli::add_campaign_command(app, co);
   CLI::App* merge_cmd = l1andi::cli::add_merge_command(app, mo);
 
+  // Every output is JSON (UTF-8): an argument that is not valid UTF-8 (a path, a --set value)
+  // would make the writer throw after the work is done. Refuse it first, as bad input.
+  for (int i = 1; i < argc; ++i) {
+    if (!l1andi::design::is_valid_utf8(argv[i])) {
+      std::cerr << "l1andi: argument " << i << " is not valid UTF-8 text\n";
+      return kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -272,8 +284,14 @@ int main(int argc, char** argv) {
     }
     std::cerr << "l1andi: internal error: " << e.what() << "\n";
     return kExitInternal;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "l1andi: internal error: out of memory\n";
+    return kExitInternal;
   } catch (const std::exception& e) {
     std::cerr << "l1andi: internal error: " << e.what() << "\n";
+    return kExitInternal;
+  } catch (...) {
+    std::cerr << "l1andi: internal error: unknown exception\n";
     return kExitInternal;
   }
   return kExitInternal;

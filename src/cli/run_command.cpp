@@ -20,6 +20,7 @@ CLI::App* add_run_command(CLI::App& app, RunOptions& o) {
   cmd->add_option("-o,--output", o.output_dir, "report folder (default reports/<design name>)");
   cmd->add_option("--runs", o.runs, "campaign runs (default: the design's /campaign/runs)");
   cmd->add_flag("--skip-tune", o.skip_tune, "fly the design's own gains; no tuning");
+  cmd->add_flag("--force", o.force, "allow --runs above 100000");
   cmd->add_option("--threads", o.threads, "campaign threads (default: all cores)");
   one_value_each(cmd->add_option("--set", o.sets,
                                  "override any design value: /json/pointer=VALUE; repeatable"));
@@ -31,6 +32,7 @@ int run_main_job_cli(const RunOptions& o) {
   m.design_path = o.design;
   m.overrides = design::parse_overrides(o.sets);
   m.out_dir = o.output_dir;
+  if (o.runs) check_run_count(*o.runs, o.force);
   m.runs = o.runs;
   m.skip_tune = o.skip_tune;
   m.threads = o.threads;

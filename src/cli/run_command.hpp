@@ -12,6 +12,7 @@ struct RunOptions {
   std::vector<std::string> sets;
   std::optional<long> runs;
   bool skip_tune = false;
+  bool force = false;  ///< allow --runs above kMaxRunsWithoutForce
   int threads = 0;
   std::string command_line;
 };

@@ -107,6 +107,13 @@ void read_campaign(const nlohmann::json& doc, const std::string& file, Design& d
       q.id = r.at("id").get<std::string>();
       q.text = r.value("text", std::string());
       q.metric = r.at("metric").get<std::string>();
+      try {
+        (void)nlohmann::json::json_pointer(q.metric);  // used as a pointer into the run metrics
+      } catch (const nlohmann::json::exception&) {
+        throw InputError(file, ptr + "/metric",
+                         "expected a JSON pointer such as /p/peak_abs_error_after_event, got '" +
+                             q.metric + "' (RFC 6901: '/'-separated, '~' followed by 0 or 1)");
+      }
       if (r.contains("max") == r.contains("min")) {
         throw InputError(file, ptr, "give exactly one of max and min");
       }

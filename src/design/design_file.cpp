@@ -85,7 +85,7 @@ std::string value_at(const nlohmann::json& doc, const std::vector<std::string>& 
       return {};
     }
   }
-  std::string text = v->dump();
+  std::string text = v->dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   if (text.size() > 80) text = text.substr(0, 77) + "...";
   return text;
 }
@@ -143,6 +143,10 @@ std::vector<Override> parse_overrides(const std::vector<std::string>& texts) {
 }
 
 Override parse_override(const std::string& text) {
+  if (!is_valid_utf8(text)) {
+    // Fuzz finding: a non-JSON value became a string that made every later dump() throw.
+    throw InputError("--set", "", "the override is not valid UTF-8 text");
+  }
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0) {
     throw InputError("--set", "", "expected /json/pointer=VALUE, got '" + text + "'");
@@ -160,23 +164,71 @@ Override parse_override(const std::string& text) {
         "malformed JSON pointer '" + o.pointer + "' (RFC 6901: '~' must be followed by 0 or 1)");
   }
   const std::string value = text.substr(eq + 1);
-  try {
-    o.value = nlohmann::json::parse(value);
-  } catch (const nlohmann::json::exception&) {
-    o.value = value;  // not JSON: a string
+  // Text that is not JSON is a string; JSON text is parsed strictly (duplicate keys, depth and
+  // size limits are errors, not a silent fallback to a string).
+  if (nlohmann::json::accept(value)) {
+    o.value = parse_json_text(value, "--set");
+  } else {
+    o.value = value;
   }
   return o;
 }
 
-Design read_design(const std::string& path, const std::vector<Override>& overrides) {
-  nlohmann::json doc = read_json_file(path);
-  for (const Override& o : overrides) {
-    try {
-      doc[nlohmann::json::json_pointer(o.pointer)] = o.value;
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(path, o.pointer, std::string("cannot apply --set here: ") + e.what());
+void apply_override(nlohmann::json& doc, const Override& o, const std::string& file) {
+  // Walk the pointer as nlohmann's operator[] would, refusing what would grow an array by more
+  // than one entry (operator[] fills the gap with nulls: a memory bomb for a large index).
+  nlohmann::json::json_pointer ptr;
+  try {
+    ptr = nlohmann::json::json_pointer(o.pointer);
+  } catch (const nlohmann::json::exception&) {
+    throw InputError("--set", "", "malformed JSON pointer '" + o.pointer + "'");
+  }
+  std::vector<std::string> tokens;
+  for (nlohmann::json::json_pointer p = ptr; !p.empty(); p.pop_back()) tokens.push_back(p.back());
+  std::reverse(tokens.begin(), tokens.end());
+  const nlohmann::json* node = &doc;
+  for (const std::string& t : tokens) {
+    // Below a member that does not exist yet, operator[] creates objects (an array only for
+    // the token "0"): nothing large can be allocated there.
+    if (node == nullptr) break;
+    if (node->is_array()) {
+      const bool digits = !t.empty() && t.find_first_not_of("0123456789") == std::string::npos;
+      if (t != "-" && (!digits || t.size() > 9 || std::stoul(t) > node->size())) {
+        throw InputError(file, o.pointer,
+                         "cannot apply --set here: array index '" + t + "' out of range (the " +
+                             "array has " + std::to_string(node->size()) + " entries)");
+      }
+      node = (t != "-" && std::stoul(t) < node->size()) ? &(*node)[std::stoul(t)] : nullptr;
+    } else if (node->is_object()) {
+      const auto it = node->find(t);
+      node = it == node->end() ? nullptr : &*it;
+    } else if (!node->is_null()) {
+      throw InputError(file, o.pointer,
+                       std::string("cannot apply --set here: the parent is a ") +
+                           node->type_name());
+    } else {
+      node = nullptr;
     }
   }
+  try {
+    doc[ptr] = o.value;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file, o.pointer, std::string("cannot apply --set here: ") + e.what());
+  }
+}
+
+Design read_design(const std::string& path, const std::vector<Override>& overrides) {
+  return read_design_document(read_json_file(path), path, overrides);
+}
+
+Design read_design_text(const std::string& text, const std::string& name,
+                        const std::vector<Override>& overrides) {
+  return read_design_document(parse_json_text(text, name), name, overrides);
+}
+
+Design read_design_document(nlohmann::json doc, const std::string& path,
+                            const std::vector<Override>& overrides) {
+  for (const Override& o : overrides) apply_override(doc, o, path);
   validate_design_document(doc, path);
 
   Design d;

@@ -13,6 +13,15 @@ std::string type_name(const nlohmann::json& v) { return v.type_name(); }
 
 }  // namespace
 
+bool is_valid_utf8(const std::string& s) {
+  try {
+    (void)nlohmann::json(s).dump();  // the writer's own definition of valid text
+    return true;
+  } catch (const nlohmann::json::type_error&) {
+    return false;
+  }
+}
+
 std::string escape_pointer_token(const std::string& key) {
   std::string out;
   for (char c : key) {
@@ -41,12 +50,18 @@ class DuplicateKeyGuard {
  public:
   explicit DuplicateKeyGuard(std::string file) : file_(std::move(file)) {}
 
-  bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+  bool operator()(int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
     using E = nlohmann::json::parse_event_t;
     switch (event) {
       case E::object_start:
       case E::array_start:
         enter_value();
+        // `depth` counts the containers already open; this one is number depth + 1.
+        if (depth + 1 > kMaxJsonDepth) {
+          throw InputError(file_, pointer(),
+                           "nesting deeper than " + std::to_string(kMaxJsonDepth) +
+                               " arrays/objects (expected a shallower document)");
+        }
         frames_.push_back({event == E::array_start, -1, {}, {}});
         break;
       case E::object_end:
@@ -114,10 +129,27 @@ nlohmann::json read_json_file(const std::string& path) {
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot open the file for reading");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
+  // Refuse an oversized regular file before reading it; the read itself is bounded too (a pipe
+  // or /dev/zero has no size).
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxInputFileBytes) {
+    throw InputError(path, "",
+                     "file is " + std::to_string(size) + " bytes, expected at most " +
+                         std::to_string(kMaxInputFileBytes) + " (4 MiB)");
+  }
+  std::string text(kMaxInputFileBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad()) throw InputError(path, "", "cannot read the file");
-  const std::string text = buffer.str();
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  return parse_json_text(text, path);
+}
+
+nlohmann::json parse_json_text(const std::string& text, const std::string& path) {
+  if (text.size() > kMaxInputFileBytes) {
+    throw InputError(path, "",
+                     "input is more than " + std::to_string(kMaxInputFileBytes) +
+                         " bytes (4 MiB), expected a smaller file");
+  }
   try {
     return nlohmann::json::parse(text, DuplicateKeyGuard(path));
   } catch (const nlohmann::json::parse_error& e) {
@@ -185,6 +217,12 @@ Eigen::MatrixXd ObjectReader::matrix(const std::string& key) {
     throw InputError(file_, ptr + "/0", std::string(expected) + ", got " + type_name(v[0]));
   }
   const std::size_t cols = v[0].size();
+  const auto limit = static_cast<std::size_t>(kMaxMatrixDimension);
+  if (rows > limit || cols > limit) {
+    throw InputError(file_, ptr,
+                     "matrix has " + std::to_string(rows) + " rows and " + std::to_string(cols) +
+                         " columns, expected at most " + std::to_string(limit) + " of each");
+  }
   Eigen::MatrixXd M(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
   for (std::size_t i = 0; i < rows; ++i) {
     const std::string row_ptr = ptr + "/" + std::to_string(i);

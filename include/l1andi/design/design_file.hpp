@@ -81,6 +81,19 @@ std::vector<Override> parse_overrides(const std::vector<std::string>& texts);
 /// Reads, overrides, validates and types a design file; every error is an InputError naming the
 /// file and the JSON pointer.
 Design read_design(const std::string& path, const std::vector<Override>& overrides = {});
+/// The same from the text of a design file; `name` stands for the file in messages (the fuzz
+/// targets and property tests load designs from memory).
+Design read_design_text(const std::string& text, const std::string& name,
+                        const std::vector<Override>& overrides = {});
+
+/// The same from a parsed document.
+Design read_design_document(nlohmann::json doc, const std::string& name,
+                            const std::vector<Override>& overrides = {});
+
+/// Applies one override to a document. In an existing array only an existing entry or the one
+/// past the end (index = size, or "-") may be set, so that `--set /x/99999999=1` cannot
+/// allocate a huge array of nulls; InputError(file, pointer, …) otherwise.
+void apply_override(nlohmann::json& doc, const Override& o, const std::string& file);
 
 /// The /scenarios section and /controller/throttle (called by read_design after the controller).
 void read_scenarios(const nlohmann::json& doc, const std::string& file, Design& d);

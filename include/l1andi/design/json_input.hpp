@@ -23,12 +23,29 @@ class InputError : public std::runtime_error {
   std::string file_, pointer_, message_;
 };
 
+/// True when `s` is valid UTF-8, i.e. when a JSON writer can emit it. Every string that reaches
+/// an output (a `--set` string, a path, the command line) must be: nlohmann's dump() throws
+/// type_error 316 on invalid UTF-8, which would surface as an internal error long after the
+/// input was accepted.
+bool is_valid_utf8(const std::string& s);
+
 /// One reference token of an RFC 6901 JSON pointer: "~" → "~0", "/" → "~1".
 std::string escape_pointer_token(const std::string& key);
 
-/// Reads and parses a JSON file; unreadable files and syntax errors (with line and column)
-/// become InputError.
+/// Resource limits of every JSON input (README "Error policy"). Inputs beyond them are refused
+/// with an InputError before any work is done, so a hostile file can neither exhaust memory nor
+/// overflow the stack of the recursive consumers (schema validation, dump).
+inline constexpr std::size_t kMaxInputFileBytes = 4u << 20;  ///< 4 MiB: designs are ~10 KiB
+inline constexpr int kMaxJsonDepth = 64;            ///< nesting of arrays/objects; designs use < 10
+inline constexpr long kMaxMatrixDimension = 200;    ///< rows and columns of any input matrix
+
+/// Reads and parses a JSON file; unreadable files, files over kMaxInputFileBytes and syntax
+/// errors (with line and column) become InputError.
 nlohmann::json read_json_file(const std::string& path);
+
+/// Parses JSON text that came from `file` (a path or a name such as "--set"): strict (duplicate
+/// keys are errors), at most kMaxInputFileBytes and kMaxJsonDepth; every error is an InputError.
+nlohmann::json parse_json_text(const std::string& text, const std::string& file);
 
 /// Reads the members of one JSON object, remembering which keys were used so that finish()
 /// can reject unknown (for example misspelt) keys.
@@ -40,7 +57,7 @@ class ObjectReader {
   /// A required finite number.
   double number(const std::string& key);
   /// A matrix written as an array of rows, each an array of finite numbers, all rows of equal
-  /// length. `[]` is the empty 0×0 matrix.
+  /// length, at most kMaxMatrixDimension rows and columns. `[]` is the empty 0×0 matrix.
   Eigen::MatrixXd matrix(const std::string& key);
   std::optional<Eigen::MatrixXd> optional_matrix(const std::string& key);
   std::optional<std::string> optional_string(const std::string& key);
