@@ -8,7 +8,7 @@
 namespace l1andi::control {
 namespace {
 
-void validate(const Box& box) {
+[[noreturn, gnu::cold, gnu::noinline]] void reject(const Box& box) {
   if (!(box.boundary_layer > 0.0 && box.boundary_layer < 1.0)) {
     throw Error("projection", "projection boundary layer must be in (0, 1), got " +
                                   std::to_string(box.boundary_layer));
@@ -19,6 +19,15 @@ void validate(const Box& box) {
                                     " is empty: lower " + std::to_string(box.lower(k)) +
                                     " >= upper " + std::to_string(box.upper(k)));
     }
+  }
+  throw Error("projection", "invalid projection box");
+}
+
+// The checks inline (the adaptive laws project at every sample); the messages out of line.
+inline void validate(const Box& box) {
+  if (!(box.boundary_layer > 0.0 && box.boundary_layer < 1.0 && box.lower(0) < box.upper(0) &&
+        box.lower(1) < box.upper(1) && box.lower(2) < box.upper(2))) {
+    reject(box);
   }
 }
 

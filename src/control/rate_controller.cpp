@@ -131,7 +131,7 @@ Eigen::Vector3d RateController::baseline(const RateInput& in, const Eigen::Vecto
   if (linear_baseline()) {
     return p_.u_trim_rad + guarded_solve(p_.B_p, (A_m_ - p_.A_p) * x - A_m_ * xc, guarded);
   }
-  const Eigen::Vector3d v_des = A_m_ * (x - xc);  // (14)
+  const Eigen::Vector3d v_des = A_m_.diagonal().cwiseProduct(x - xc);  // (14), A_m diagonal
   // NDI inverts G (λ̂ = I); the adaptive inversions invert G λ̂.
   const Eigen::Matrix3d GL =
       adaptive() ? Eigen::Matrix3d(in.G1 * lambda_hat.asDiagonal()) : in.G1;
@@ -152,7 +152,7 @@ Eigen::Vector3d RateController::update(const RateInput& in, double dt) {
   if (adaptive()) {
     // Adaptive laws (19) from the prediction error at the start of the sample.
     const Eigen::Vector3d e = s.predictor - x;
-    const Eigen::Vector3d y = G.transpose() * P_ * e;
+    const Eigen::Vector3d y = G.transpose() * Eigen::Vector3d(P_ * e);  // Gᵀ(P e): 18 products
     s.prediction_error_inf = e.lpNorm<Eigen::Infinity>();
     const Eigen::Vector3d u_prev = s.u_adaptive;
     s.lambda_hat = project_step(s.lambda_hat, -y.cwiseProduct(u_prev), p_.Gamma, dt, p_.lambda_box);
@@ -164,8 +164,8 @@ Eigen::Vector3d RateController::update(const RateInput& in, double dt) {
       u_l1_ += dt * (-p_.K_D * (s.lambda_hat.cwiseProduct(u_l1_) + eta_rest));
     }
     s.u_adaptive = adaptive_command(s.lambda_hat, eta_rest, u_l1_);
-    // Predictor (17).
-    s.predictor += dt * (A_m_ * s.predictor - A_m_ * in.omega_cmd_rad_s +
+    // Predictor (17); A_m is diagonal, A_m x̂ − A_m x_cmd = A_m (x̂ − x_cmd).
+    s.predictor += dt * (A_m_.diagonal().cwiseProduct(s.predictor - in.omega_cmd_rad_s) +
                          G * (s.lambda_hat.cwiseProduct(s.u_adaptive) + eta_rest));
   }
 
@@ -239,8 +239,8 @@ RateState RateController::state_derivative(const RateInput& in, const RateState&
                         u_l1 = z.segment<3>(12);
   const Eigen::Vector3d eta_rest = theta_hat * nx + sigma_hat;
   const Eigen::Vector3d u_a = adaptive_command(lambda_hat, eta_rest, u_l1);
-  const Eigen::Vector3d y = G.transpose() * P_ * (x_hat - x);
-  dz.head<3>() = A_m_ * x_hat - A_m_ * in.omega_cmd_rad_s +
+  const Eigen::Vector3d y = G.transpose() * Eigen::Vector3d(P_ * (x_hat - x));  // as update()
+  dz.head<3>() = A_m_.diagonal().cwiseProduct(x_hat - in.omega_cmd_rad_s) +
                  G * (lambda_hat.cwiseProduct(u_a) + eta_rest);                 // (17)
   dz.segment<3>(3) = p_.Gamma * project(lambda_hat, -y.cwiseProduct(u_a), p_.lambda_box);  // (19)
   dz.segment<3>(6) = p_.Gamma * project(theta_hat, -y * nx, p_.theta_box);
