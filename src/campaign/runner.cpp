@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cstdint>
+#include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -235,24 +237,100 @@ nlohmann::json dispersion_table(const design::Design& d, const CampaignSpec& c) 
   return table;
 }
 
+namespace {
+
+// The metric values of a summary, spilled to an anonymous temporary file (deleted when closed)
+// as (series, value) records, so that the statistics can replay them in the passes they need
+// while the memory stays independent of the number of runs.
+class ScratchRecords {
+ public:
+  ScratchRecords() : file_(std::tmpfile()) {
+    if (file_ == nullptr) throw Error("summary", "cannot create a temporary file for the summary");
+  }
+  ~ScratchRecords() { std::fclose(file_); }
+  ScratchRecords(const ScratchRecords&) = delete;
+  ScratchRecords& operator=(const ScratchRecords&) = delete;
+
+  void add(std::uint32_t series, double value) {
+    buffer_.push_back({series, value});
+    if (buffer_.size() == kChunk) flush();
+  }
+  /// Calls f(series, value) for every record, in the order they were added.
+  template <class F>
+  void replay(F&& f) {
+    flush();
+    std::rewind(file_);
+    std::vector<Record> chunk(kChunk);
+    std::size_t got = 0;
+    while ((got = std::fread(chunk.data(), sizeof(Record), kChunk, file_)) > 0) {
+      for (std::size_t i = 0; i < got; ++i) f(chunk[i].series, chunk[i].value);
+    }
+    if (std::ferror(file_)) throw Error("summary", "cannot read back the summary's temporary file");
+  }
+
+ private:
+  struct Record {
+    std::uint32_t series;
+    double value;
+  };
+  static constexpr std::size_t kChunk = 4096;
+  void flush() {
+    if (buffer_.empty()) return;
+    std::fseek(file_, 0, SEEK_END);
+    if (std::fwrite(buffer_.data(), sizeof(Record), buffer_.size(), file_) != buffer_.size()) {
+      throw Error("summary", "cannot write the summary's temporary file (disk full?)");
+    }
+    buffer_.clear();
+  }
+  std::FILE* file_;
+  std::vector<Record> buffer_;
+};
+
+// The `limit` worst (badness, run) pairs seen so far: larger badness first, then the lower run
+// index (the order of a stable sort by badness over runs in increasing order).
+class WorstRuns {
+ public:
+  explicit WorstRuns(std::size_t limit) : limit_(limit) {}
+  void add(double badness, long run) {
+    const auto worse = [](const std::pair<double, long>& a, const std::pair<double, long>& b) {
+      return a.first > b.first || (a.first == b.first && a.second < b.second);
+    };
+    const std::pair<double, long> e{badness, run};
+    const auto at = std::upper_bound(list_.begin(), list_.end(), e, worse);
+    if (static_cast<std::size_t>(at - list_.begin()) >= limit_) return;
+    list_.insert(at, e);
+    if (list_.size() > limit_) list_.pop_back();
+  }
+  const std::vector<std::pair<double, long>>& list() const { return list_; }
+
+ private:
+  std::size_t limit_;
+  std::vector<std::pair<double, long>> list_;
+};
+
+}  // namespace
+
 nlohmann::json summarise(const std::string& runs_jsonl, const design::Design& d,
                          const CampaignSpec& c) {
-  const RunLog lines = read_run_log(runs_jsonl);
+  // One streaming pass over the log (one line in memory at a time) counts statuses and
+  // requirement passes, keeps the worst runs, and spills the metric values; the statistics then
+  // replay the spilled values. Memory: O(metrics × controllers + worst runs), not O(runs).
   const std::vector<control::ControllerKind> kinds = campaign_controllers(d, c);
   struct PerController {
     std::map<std::string, long> status;
     std::vector<std::string> order;  // metric paths in first-seen order
-    std::map<std::string, std::vector<double>> values;
+    std::map<std::string, std::uint32_t> series;  // path → series index of the statistics
   };
   std::map<std::string, PerController> per;
   struct ReqAcc {
     long runs = 0, passes = 0;
-    std::vector<std::pair<double, long>> worst;  // (badness, run)
+    WorstRuns worst;
   };
   std::map<std::pair<std::string, std::string>, ReqAcc> reqs;  // (id, controller)
+  ScratchRecords records;
+  std::uint32_t series_count = 0;
   long previous = -1, count = 0;
-  for (const std::string& text : lines.runs) {
-    const nlohmann::json j = nlohmann::json::parse(text);
+  for_each_run(runs_jsonl, [&](const nlohmann::json& j) {
     const long run = j.at("run").get<long>();
     if (run <= previous) {
       throw design::InputError(runs_jsonl, "",
@@ -268,13 +346,19 @@ nlohmann::json summarise(const std::string& runs_jsonl, const design::Design& d,
       std::vector<std::pair<std::string, double>> leaves;
       if (r.contains("metrics")) flatten(r.at("metrics"), "", leaves);
       for (const auto& [path, v] : leaves) {
-        auto [it, inserted] = pc.values.try_emplace(path);
-        if (inserted) pc.order.push_back(path);
-        it->second.push_back(v);
+        auto [it, inserted] = pc.series.try_emplace(path, series_count);
+        if (inserted) {
+          pc.order.push_back(path);
+          ++series_count;
+        }
+        records.add(it->second, v);
       }
       for (const Requirement& q : c.requirements) {
         if (!applies(q, control::controller_kind(ctl))) continue;
-        ReqAcc& acc = reqs[{q.id, ctl}];
+        ReqAcc& acc =
+            reqs.try_emplace({q.id, ctl}, ReqAcc{0, 0, WorstRuns(static_cast<std::size_t>(
+                                                          std::max(0, c.worst_runs)))})
+                .first->second;
         ++acc.runs;
         const bool ok = r.contains("requirements") && r.at("requirements").value(q.id, false);
         if (ok) ++acc.passes;
@@ -283,10 +367,14 @@ nlohmann::json summarise(const std::string& runs_jsonl, const design::Design& d,
         const double bad = (status == "diverged" || status == "trim_failed" || !std::isfinite(v))
                                ? std::numeric_limits<double>::infinity()
                                : (q.at_most ? v : -v);
-        acc.worst.emplace_back(bad, run);
+        acc.worst.add(bad, run);
       }
     }
-  }
+  });
+  StatisticsPasses stats(series_count);
+  do {
+    records.replay([&](std::uint32_t series, double v) { stats.add(series, v); });
+  } while (stats.next_pass());
 
   nlohmann::json per_controller = nlohmann::json::object();
   for (control::ControllerKind k : kinds) {
@@ -298,7 +386,7 @@ nlohmann::json summarise(const std::string& runs_jsonl, const design::Design& d,
     }
     nlohmann::json metrics = nlohmann::json::object();
     for (const std::string& path : pc.order) {
-      const SampleStatistics st = compute_statistics(pc.values.at(path));
+      const SampleStatistics st = stats.result(pc.series.at(path));
       metrics[path] = {{"count", st.count},
                        {"undefined", st.undefined},
                        {"mean", number(st.mean)},
@@ -318,17 +406,16 @@ nlohmann::json summarise(const std::string& runs_jsonl, const design::Design& d,
   for (const Requirement& q : c.requirements) {
     for (control::ControllerKind k : kinds) {
       if (!applies(q, k)) continue;
-      ReqAcc& acc = reqs[{q.id, to_string(k)}];
-      const RequirementVerdict v =
-          requirement_verdict(acc.runs, acc.passes, q.probability, q.confidence);
-      std::stable_sort(acc.worst.begin(), acc.worst.end(), [](const auto& a, const auto& b) {
-        return a.first > b.first || (a.first == b.first && a.second < b.second);
-      });
+      const auto found = reqs.find({q.id, to_string(k)});
+      const long runs = found == reqs.end() ? 0 : found->second.runs;
+      const long passes = found == reqs.end() ? 0 : found->second.passes;
+      const RequirementVerdict v = requirement_verdict(runs, passes, q.probability, q.confidence);
       nlohmann::json worst = nlohmann::json::array();
-      for (std::size_t i = 0; i < acc.worst.size() && static_cast<int>(i) < c.worst_runs; ++i) {
-        const double b = acc.worst[i].first;
-        worst.push_back({{"run", acc.worst[i].second},
-                         {"value", std::isinf(b) ? nlohmann::json() : number(q.at_most ? b : -b)}});
+      if (found != reqs.end()) {
+        for (const auto& [b, run] : found->second.worst.list()) {
+          worst.push_back(
+              {{"run", run}, {"value", std::isinf(b) ? nlohmann::json() : number(q.at_most ? b : -b)}});
+        }
       }
       requirements.push_back({{"id", q.id},
                               {"text", q.text},
