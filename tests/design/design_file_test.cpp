@@ -659,7 +659,10 @@ TEST(DesignSchema, EveryPropertyHasADescription) {
 }
 
 TEST(DesignSchema, EveryDefinitionHasADescription) {
-  for (const auto& [name, def] : schema_doc().at("definitions").items()) {
+  // The document must outlive the loop: a range-for over `schema_doc().at(…).items()` iterates
+  // a destroyed temporary (C++20; heap-use-after-free found by AddressSanitizer, issue 8).
+  const json schema = schema_doc();
+  for (const auto& [name, def] : schema.at("definitions").items()) {
     EXPECT_FALSE(def.value("description", std::string()).empty()) << name;
   }
 }
