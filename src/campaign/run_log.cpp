@@ -1,8 +1,8 @@
 #include "l1andi/campaign/run_log.hpp"
 
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include "l1andi/control/rate_controller.hpp"
@@ -62,93 +62,77 @@ void check_run_line(const nlohmann::json& j, const std::string& name, const std:
   }
 }
 
-// One complete line of a log (without its newline), line_number counting from 1. Returns false
-// when the line is not JSON (torn or corrupt: the log ends before it); otherwise stores line 1's
-// header or checks a run line and hands it to on_run.
-bool take_line(const std::string& line, long line_number, const std::string& name,
-               nlohmann::json& header, const std::function<void(nlohmann::json&&)>& on_run) {
-  nlohmann::json j;
-  try {
-    j = design::parse_json_text(line, name);
-  } catch (const design::InputError&) {
-    return false;  // torn or corrupt: everything from here is dropped (the policy of --resume)
-  }
-  if (line_number == 1) {
-    if (!j.is_object() || !j.contains("header")) {
-      throw design::InputError(name, "", "line 1 is not a campaign header");
-    }
-    header = j.at("header");
-  } else {
-    check_run_line(j, name, "line " + std::to_string(line_number));
-    on_run(std::move(j));
-  }
-  return true;
-}
-
 }  // namespace
 
-RunLog parse_run_log(const std::string& text, const std::string& name) {
-  RunLog out;
-  std::size_t begin = 0;
-  long line_number = 0;
-  while (begin < text.size()) {
-    const std::size_t end = text.find('\n', begin);
-    if (end == std::string::npos) break;  // torn last line: no newline
-    const std::string line = text.substr(begin, end - begin);
-    const bool taken = take_line(line, ++line_number, name, out.header, [&](nlohmann::json&& j) {
-      out.runs.push_back(line);
-      out.run_index.push_back(j.at("run").get<long>());
-    });
-    if (!taken) break;
-    begin = end + 1;
-    out.good_bytes = begin;
-  }
-  if (line_number == 0 || out.header.is_null()) {
-    throw design::InputError(name, "", "no campaign header (empty or torn file)");
-  }
-  return out;
-}
-
-nlohmann::json for_each_run(const std::string& path,
-                            const std::function<void(const nlohmann::json& run)>& on_run) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw design::InputError(path, "", "is a directory, expected a campaign log");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw design::InputError(path, "", "cannot read the campaign log");
-  nlohmann::json header;
+RunLogReader::RunLogReader(std::unique_ptr<std::istream> in, std::string name)
+    : in_(std::move(in)), name_(std::move(name)) {
   std::string line;
-  long line_number = 0;
-  while (std::getline(in, line)) {
-    if (in.eof()) break;  // torn last line: no newline
-    if (!take_line(line, ++line_number, path, header,
-                   [&](nlohmann::json&& j) { on_run(j); })) {
-      break;
-    }
+  nlohmann::json j;
+  if (!read_json_line(line, j)) {
+    throw design::InputError(name_, "", "no campaign header (empty or torn file)");
   }
-  if (in.bad()) throw design::InputError(path, "", "cannot read the campaign log");
-  if (header.is_null()) throw design::InputError(path, "", "no campaign header (empty or torn file)");
-  return header;
+  if (!j.is_object() || !j.contains("header")) {
+    throw design::InputError(name_, "", "line 1 is not a campaign header");
+  }
+  header_ = j.at("header");
 }
 
-RunLog read_run_log(const std::string& path) {
+RunLogReader RunLogReader::open_file(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     throw design::InputError(path, "", "is a directory, expected a campaign log");
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw design::InputError(path, "", "cannot read the campaign log");
+  auto in = std::make_unique<std::ifstream>(path, std::ios::binary);
+  if (!*in) throw design::InputError(path, "", "cannot read the campaign log");
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
   if (!ec && size > kMaxRunLogBytes) {
     throw design::InputError(path, "",
                              "campaign log is " + std::to_string(size) +
                                  " bytes, expected at most 1 GiB");
   }
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw design::InputError(path, "", "cannot read the campaign log");
-  return parse_run_log(buffer.str(), path);
+  return RunLogReader(std::move(in), path);
+}
+
+RunLogReader RunLogReader::from_text(const std::string& text, const std::string& name) {
+  return RunLogReader(std::make_unique<std::istringstream>(text), name);
+}
+
+bool RunLogReader::read_json_line(std::string& line, nlohmann::json& j) {
+  if (ended_) return false;
+  if (!std::getline(*in_, line) || in_->eof()) {  // end, or a torn last line (no newline)
+    if (in_->bad()) throw design::InputError(name_, "", "cannot read the campaign log");
+    ended_ = true;
+    return false;
+  }
+  ++line_number_;
+  try {
+    j = design::parse_json_text(line, name_);
+  } catch (const design::InputError&) {
+    ended_ = true;  // torn or corrupt: everything from here is dropped (the policy of --resume)
+    return false;
+  }
+  good_bytes_ += line.size() + 1;
+  return true;
+}
+
+bool RunLogReader::next(nlohmann::json& run, std::string& text) {
+  if (!read_json_line(text, run)) return false;
+  check_run_line(run, name_, "line " + std::to_string(line_number_));
+  return true;
+}
+
+RunLog parse_run_log(const std::string& text, const std::string& name) {
+  RunLogReader reader = RunLogReader::from_text(text, name);
+  RunLog out;
+  out.header = reader.header();
+  nlohmann::json j;
+  std::string line;
+  while (reader.next(j, line)) {
+    out.runs.push_back(line);
+    out.run_index.push_back(j.at("run").get<long>());
+  }
+  out.good_bytes = reader.good_bytes();
+  return out;
 }
 
 }  // namespace l1andi::campaign

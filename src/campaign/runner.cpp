@@ -330,7 +330,10 @@ nlohmann::json summarise(const std::string& runs_jsonl, const design::Design& d,
   ScratchRecords records;
   std::uint32_t series_count = 0;
   long previous = -1, count = 0;
-  for_each_run(runs_jsonl, [&](const nlohmann::json& j) {
+  RunLogReader log = RunLogReader::open_file(runs_jsonl);
+  nlohmann::json j;
+  std::string line;
+  while (log.next(j, line)) {
     const long run = j.at("run").get<long>();
     if (run <= previous) {
       throw design::InputError(runs_jsonl, "",
@@ -370,7 +373,7 @@ nlohmann::json summarise(const std::string& runs_jsonl, const design::Design& d,
         acc.worst.add(bad, run);
       }
     }
-  });
+  }
   StatisticsPasses stats(series_count);
   do {
     records.replay([&](std::uint32_t series, double v) { stats.add(series, v); });
@@ -462,19 +465,25 @@ nlohmann::json run_campaign(const design::Design& d, const CampaignSpec& c,
     if (!o.resume) {
       throw design::InputError(path, "", "a campaign log exists: use --resume, or another -o");
     }
-    const RunLog lines = read_run_log(path);
-    if (lines.header != header) {
-      throw design::InputError(
-          path, "", "the log's header does not match this campaign: " + lines.header.dump());
-    }
-    for (const std::string& text : lines.runs) {
-      const long run = nlohmann::json::parse(text).at("run").get<long>();
-      if (done >= indices.size() || run != indices[done]) {
-        throw design::InputError(path, "", "unexpected run " + std::to_string(run));
+    std::uintmax_t good_bytes = 0;
+    {
+      RunLogReader log = RunLogReader::open_file(path);
+      if (log.header() != header) {
+        throw design::InputError(
+            path, "", "the log's header does not match this campaign: " + log.header().dump());
       }
-      ++done;
+      nlohmann::json j;
+      std::string text;
+      while (log.next(j, text)) {
+        const long run = j.at("run").get<long>();
+        if (done >= indices.size() || run != indices[done]) {
+          throw design::InputError(path, "", "unexpected run " + std::to_string(run));
+        }
+        ++done;
+      }
+      good_bytes = log.good_bytes();
     }
-    fs::resize_file(path, lines.good_bytes);  // drop a torn last line
+    fs::resize_file(path, good_bytes);  // drop a torn last line
   } else {
     std::ofstream(path, std::ios::binary) << nlohmann::json{{"header", header}}.dump() << "\n";
   }
@@ -547,31 +556,62 @@ nlohmann::json run_campaign(const design::Design& d, const CampaignSpec& c,
 
 nlohmann::json merge_campaigns(const std::vector<std::string>& dirs, const std::string& out_dir,
                                const design::Design& d, const CampaignSpec& c) {
+  // A k-way merge by run index of the shard logs (each in increasing run order, as the runner
+  // writes them), one line per shard in memory: memory independent of the number of runs.
   nlohmann::json header = campaign_header(d, c);
-  std::map<long, std::string> runs;
-  for (const std::string& dir : dirs) {
-    const std::string path = (fs::path(dir) / "runs.jsonl").string();
-    RunLog lines = read_run_log(path);
-    nlohmann::json h = lines.header;
-    h.erase("shard");
-    if (h != header) {
-      throw design::InputError(path, "", "a shard of another campaign: " + lines.header.dump());
-    }
-    for (std::string& text : lines.runs) {
-      const long run = nlohmann::json::parse(text).at("run").get<long>();
-      if (!runs.emplace(run, std::move(text)).second) {
-        throw design::InputError(path, "", "run " + std::to_string(run) + " is in two shards");
+  struct Shard {
+    std::string path;
+    RunLogReader log;
+    nlohmann::json run;
+    std::string text;
+    bool has = false;
+    long index = -1;
+    void advance() {
+      const long previous = index;
+      has = log.next(run, text);
+      if (!has) return;
+      index = run.at("run").get<long>();
+      if (index <= previous) {
+        throw design::InputError(path, "", "runs are not in increasing order at run " +
+                                               std::to_string(index));
       }
     }
+  };
+  std::vector<Shard> shards;
+  for (const std::string& dir : dirs) {
+    const std::string path = (fs::path(dir) / "runs.jsonl").string();
+    Shard s{path, RunLogReader::open_file(path)};
+    nlohmann::json h = s.log.header();
+    h.erase("shard");
+    if (h != header) {
+      throw design::InputError(path, "", "a shard of another campaign: " + s.log.header().dump());
+    }
+    s.advance();
+    shards.push_back(std::move(s));
   }
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) throw Error("output", "cannot create the folder '" + out_dir + "': " + ec.message());
   header["shard"] = "merged";
-  std::string text = nlohmann::json{{"header", header}}.dump() + "\n";
-  for (const auto& [run, line] : runs) text += line + "\n";
   const std::string path = (fs::path(out_dir) / "runs.jsonl").string();
-  report::write_file_atomically(path, text);
+  report::write_file_atomically(path, [&](std::ostream& out) {
+    out << nlohmann::json{{"header", header}}.dump() << "\n";
+    long last = -1;
+    for (;;) {
+      Shard* next = nullptr;
+      for (Shard& s : shards) {
+        if (s.has && (next == nullptr || s.index < next->index)) next = &s;
+      }
+      if (next == nullptr) break;
+      if (next->index == last) {
+        throw design::InputError(next->path, "",
+                                 "run " + std::to_string(last) + " is in two shards");
+      }
+      last = next->index;
+      out << next->text << "\n";
+      next->advance();
+    }
+  });
   const nlohmann::json summary = summarise(path, d, c);
   report::write_file_atomically((fs::path(out_dir) / "summary.json").string(),
                                 summary.dump(2) + "\n");

@@ -200,6 +200,11 @@ nlohmann::json actuators_json(const airframe::ActuatorSet& set) {
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {
+  write_file_atomically(path, [&](std::ostream& out) { out << text; });
+}
+
+void write_file_atomically(const std::string& path,
+                           const std::function<void(std::ostream&)>& write) {
   namespace fs = std::filesystem;
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
@@ -211,7 +216,14 @@ void write_file_atomically(const std::string& path, const std::string& text) {
       throw Error("output", path + ": cannot create the output file (temporary " + tmp.string() +
                                 ": " + std::strerror(errno) + ")");
     }
-    out << text;
+    try {
+      write(out);
+    } catch (...) {
+      out.close();
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw;
+    }
     out.flush();
     if (!out) {
       out.close();

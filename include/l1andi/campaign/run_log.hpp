@@ -10,7 +10,8 @@
 // where); a complete JSON line of the wrong shape is an InputError naming the line and pointer.
 
 #include <cstdint>
-#include <functional>
+#include <istream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -24,17 +25,39 @@ struct RunLog {
   std::uintmax_t good_bytes = 0;  ///< length of the file up to the last accepted line
 };
 
-/// Reads the log at `path`; throws design::InputError when it cannot be read, has no header,
-/// or holds a malformed complete line.
-RunLog read_run_log(const std::string& path);
+/// Reads a log one line at a time (memory independent of its length): the header on
+/// construction, then each accepted run line.
+class RunLogReader {
+ public:
+  /// The log in the file at `path`: throws design::InputError when it cannot be read, is over
+  /// 1 GiB, or has no header.
+  static RunLogReader open_file(const std::string& path);
+  /// The same from the text of a log; `name` stands for the file in messages.
+  static RunLogReader from_text(const std::string& text, const std::string& name);
 
-/// The same from the text of a log; `name` stands for the file in messages.
+  /// The value of line 1's "header".
+  const nlohmann::json& header() const { return header_; }
+  /// The next run line, parsed into `run` (checked as above; a malformed complete line throws
+  /// design::InputError) and as text into `text`; false at the end of the log (end of file, a
+  /// torn last line, or a line that is not JSON).
+  bool next(nlohmann::json& run, std::string& text);
+  /// Length of the log up to the end of the last accepted line (where a torn tail starts).
+  std::uintmax_t good_bytes() const { return good_bytes_; }
+
+ private:
+  RunLogReader(std::unique_ptr<std::istream> in, std::string name);
+  bool read_json_line(std::string& line, nlohmann::json& j);
+
+  std::unique_ptr<std::istream> in_;
+  std::string name_;
+  nlohmann::json header_;
+  long line_number_ = 0;
+  std::uintmax_t good_bytes_ = 0;
+  bool ended_ = false;
+};
+
+/// All of a log given as text (the fuzz target and tests); `name` stands for the file in
+/// messages. Throws as RunLogReader.
 RunLog parse_run_log(const std::string& text, const std::string& name);
-
-/// The same rules, streaming: calls on_run with each accepted run line (parsed, checked), in
-/// file order, holding one line in memory at a time (the campaign summary: memory independent
-/// of the number of runs); returns the header. Throws as read_run_log.
-nlohmann::json for_each_run(const std::string& path,
-                            const std::function<void(const nlohmann::json& run)>& on_run);
 
 }  // namespace l1andi::campaign

@@ -2,6 +2,8 @@
 // JSON forms of result types, and atomic output files. Keys carry units where they have one.
 
 #include <nlohmann/json.hpp>
+#include <functional>
+#include <ostream>
 #include <string>
 
 #include "l1andi/airframe/linearise.hpp"
@@ -35,5 +37,9 @@ nlohmann::json actuators_json(const airframe::ActuatorSet& set);
 /// Writes `text` to `path` through a temporary file in the same folder, renamed when complete,
 /// so that a reader never sees a half-written file. Throws l1andi::Error("output", …) on failure.
 void write_file_atomically(const std::string& path, const std::string& text);
+/// The same, with the content written by `write` to the temporary file's stream (for outputs
+/// too large to hold as one string, e.g. a merged campaign log).
+void write_file_atomically(const std::string& path,
+                           const std::function<void(std::ostream&)>& write);
 
 }  // namespace l1andi::report
