@@ -128,11 +128,16 @@ std::string svg_plot(const std::string& title, const std::string& xlabel, const 
   for (std::size_t i = 0; i < series.size(); ++i) {
     const Series& s = series[i];
     if (s.points) {
+      // One path of zero-length round-capped segments: a dot per point, a fifth of the bytes
+      // of one <circle> each (1000-run campaigns × 5 controllers per scatter).
+      os << "<path fill='none' stroke-width='3.2' stroke-linecap='round' stroke='"
+         << kColours[i % 6] << "' d='";
+      os.precision(4);
       for (std::size_t k = 0; k < s.x.size(); ++k) {
-        if (!std::isfinite(s.y[k])) continue;
-        os << "<circle r='1.6' fill='" << kColours[i % 6] << "' cx='" << X(s.x[k]) << "' cy='"
-           << Y(s.y[k]) << "'/>";
+        if (std::isfinite(s.y[k])) os << 'M' << X(s.x[k]) << ' ' << Y(s.y[k]) << "h0";
       }
+      os.precision(5);
+      os << "'/>";
     } else {
       os << "<polyline fill='none' stroke-width='1.3' stroke='" << kColours[i % 6] << "'"
          << (s.dashed ? " stroke-dasharray='4 3'" : "") << " points='";
