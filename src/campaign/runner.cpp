@@ -457,8 +457,14 @@ nlohmann::json run_campaign(const design::Design& d, const CampaignSpec& c,
   const std::string path = (fs::path(o.out_dir) / "runs.jsonl").string();
   nlohmann::json header = campaign_header(d, c);
   header["shard"] = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
-  std::vector<long> indices;
-  for (long i = o.shard_index; i < c.runs; i += o.shard_count) indices.push_back(i);
+  // This shard's runs: shard_index, shard_index + shard_count, … below c.runs (no list kept).
+  const std::size_t shard_runs =
+      c.runs > o.shard_index
+          ? static_cast<std::size_t>((c.runs - 1 - o.shard_index) / o.shard_count + 1)
+          : 0;
+  const auto shard_run = [&](std::size_t k) {
+    return o.shard_index + static_cast<long>(k) * o.shard_count;
+  };
 
   std::size_t done = 0;
   if (fs::exists(path)) {
@@ -476,7 +482,7 @@ nlohmann::json run_campaign(const design::Design& d, const CampaignSpec& c,
       std::string text;
       while (log.next(j, text)) {
         const long run = j.at("run").get<long>();
-        if (done >= indices.size() || run != indices[done]) {
+        if (done >= shard_runs || run != shard_run(done)) {
           throw design::InputError(path, "", "unexpected run " + std::to_string(run));
         }
         ++done;
@@ -491,11 +497,15 @@ nlohmann::json run_campaign(const design::Design& d, const CampaignSpec& c,
   if (!out) throw Error("output", "cannot append to " + path);
 
   // Workers fly runs in any order; this thread writes them in run order.
-  const std::vector<long> todo(indices.begin() + static_cast<std::ptrdiff_t>(done), indices.end());
+  // Run todo(i) = shard_run(done + i); a worker waits while it is more than `window` runs
+  // ahead of the writer, so at most `window` finished lines are held (memory flat in N).
+  const std::size_t todo = shard_runs - done;
   const int threads = std::max(
       1, std::min<int>(
              o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency()),
-             static_cast<int>(std::max<std::size_t>(todo.size(), 1))));
+             static_cast<int>(std::max<std::size_t>(todo, 1))));
+  const std::size_t window = 64 * static_cast<std::size_t>(threads);
+  std::size_t written = 0;  // guarded by mutex
   std::atomic<std::size_t> next{0};
   std::atomic<bool> stop{false};
   std::mutex mutex;
@@ -505,9 +515,13 @@ nlohmann::json run_campaign(const design::Design& d, const CampaignSpec& c,
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t) {
     pool.emplace_back([&] {
-      for (std::size_t i; !stop && (i = next++) < todo.size();) {
+      for (std::size_t i; !stop && (i = next++) < todo;) {
+        {
+          std::unique_lock<std::mutex> lock(mutex);
+          ready.wait(lock, [&] { return i < written + window || stop; });
+        }
         try {
-          const nlohmann::json line = fly_run(d, c, todo[i]);
+          const nlohmann::json line = fly_run(d, c, shard_run(done + i));
           bool failed = line.at("trim") == "failed";
           for (const nlohmann::json& r : line.at("results"))
             failed = failed || r.at("status") != "ok";
@@ -524,9 +538,9 @@ nlohmann::json run_campaign(const design::Design& d, const CampaignSpec& c,
   }
   const auto start = std::chrono::steady_clock::now();
   Progress progress;
-  progress.total = static_cast<long>(indices.size());
+  progress.total = static_cast<long>(shard_runs);
   progress.done = static_cast<long>(done);
-  for (std::size_t i = 0; i < todo.size(); ++i) {
+  for (std::size_t i = 0; i < todo; ++i) {
     std::pair<std::string, bool> item;
     {
       std::unique_lock<std::mutex> lock(mutex);
@@ -534,7 +548,9 @@ nlohmann::json run_campaign(const design::Design& d, const CampaignSpec& c,
       if (error && !finished.count(i)) break;
       item = std::move(finished.at(i));
       finished.erase(i);
+      ++written;
     }
+    ready.notify_all();  // a worker may wait for the window to move
     out << item.first << "\n";
     out.flush();
     ++progress.done;
@@ -543,7 +559,11 @@ nlohmann::json run_campaign(const design::Design& d, const CampaignSpec& c,
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (o.progress) o.progress(progress);
   }
-  stop = true;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    stop = true;
+  }
+  ready.notify_all();
   for (std::thread& t : pool) t.join();
   if (error) std::rethrow_exception(error);
   out.close();
