@@ -580,6 +580,7 @@ nlohmann::json merge_campaigns(const std::vector<std::string>& dirs, const std::
   // writes them), one line per shard in memory: memory independent of the number of runs.
   nlohmann::json header = campaign_header(d, c);
   struct Shard {
+    Shard(std::string p, RunLogReader r) : path(std::move(p)), log(std::move(r)) {}
     std::string path;
     RunLogReader log;
     nlohmann::json run;
@@ -600,7 +601,7 @@ nlohmann::json merge_campaigns(const std::vector<std::string>& dirs, const std::
   std::vector<Shard> shards;
   for (const std::string& dir : dirs) {
     const std::string path = (fs::path(dir) / "runs.jsonl").string();
-    Shard s{path, RunLogReader::open_file(path)};
+    Shard s(path, RunLogReader::open_file(path));
     nlohmann::json h = s.log.header();
     h.erase("shard");
     if (h != header) {
