@@ -312,8 +312,13 @@ TuneResult tune(const TuningSpec& spec, const std::vector<EnvelopePoint>& points
   // above them the result is `infeasible` naming one.
   TuningSpec search = spec;
   double cap = spec.filter_bandwidth_fraction * spec.actuator_bandwidth_rad_s / spec.lambda_min;
+  std::string cap_constraint = "filter_bandwidth";  // the K_D-only constraint that sets the cap
   if (spec.tau_min_s) {
-    cap = std::min(cap, delay_margin_cap(*spec.tau_min_s, spec.actuator_bandwidth_rad_s));
+    const double tau_cap = delay_margin_cap(*spec.tau_min_s, spec.actuator_bandwidth_rad_s);
+    if (tau_cap < cap) {
+      cap = tau_cap;
+      cap_constraint = "time_delay_margin";
+    }
   }
   search.K_D.max = std::max(spec.K_D.min, std::min(spec.K_D.max, cap));
   const std::vector<Variable> all = variables(search);
@@ -488,10 +493,17 @@ TuneResult tune(const TuningSpec& spec, const std::vector<EnvelopePoint>& points
   res.objective_before = chosen(res.before);
   res.objective_after = chosen(res.after);
 
-  const auto worst_it = std::max_element(res.after.constraints.begin(), res.after.constraints.end(),
-                                         [](const ConstraintValue& a, const ConstraintValue& b) {
-                                           return a.normalised() < b.normalised();
-                                         });
+  auto worst_it = std::max_element(res.after.constraints.begin(), res.after.constraints.end(),
+                                   [](const ConstraintValue& a, const ConstraintValue& b) {
+                                     return a.normalised() < b.normalised();
+                                   });
+  if (spec.K_D.min > cap) {
+    // Infeasible by the K_D range alone: name the K_D-only constraint that no K_D in the range
+    // meets, not whichever other constraint the search happened to leave most violated.
+    const auto capped = std::find_if(res.after.constraints.begin(), res.after.constraints.end(),
+                                     [&](const ConstraintValue& c) { return c.name == cap_constraint; });
+    if (capped != res.after.constraints.end() && capped->normalised() > 0.0) worst_it = capped;
+  }
   if (worst_it->normalised() > 0.0) {
     res.status = TuneStatus::infeasible;
     res.infeasible_constraint = worst_it->name;
