@@ -1,7 +1,9 @@
 // The /campaign section of a design file (schema: properties.campaign, definitions.distribution
 // and .requirement) → campaign::CampaignSpec. The schema checked types and ranges; here the
 // checks it cannot express, each naming the JSON pointer: exactly one kind per distribution,
-// ordered bounds, one of max/min per requirement, a scenario that exists.
+// ordered bounds, one of max/min per requirement, a scenario that exists, no input-delay or
+// sensor-noise dispersion for a scenario flown in continuous controller mode.
+#include <algorithm>
 #include <cmath>
 
 #include "l1andi/design/design_file.hpp"
@@ -63,6 +65,22 @@ campaign::Distribution read_distribution(const nlohmann::json& j, const std::str
   return d;
 }
 
+// Whether a draw of `d` can be > 0.
+bool can_be_positive(const campaign::Distribution& d) {
+  using Kind = campaign::Distribution::Kind;
+  switch (d.kind) {
+    case Kind::constant:
+      return d.value > 0.0;
+    case Kind::uniform:
+      return d.max > 0.0;
+    case Kind::normal:
+      return d.truncated ? d.max > 0.0 : (d.sd > 0.0 || d.mean > 0.0);
+    case Kind::choice:
+      return std::any_of(d.choices.begin(), d.choices.end(), [](double v) { return v > 0.0; });
+  }
+  return true;
+}
+
 std::vector<control::ControllerKind> kinds_of(const nlohmann::json& j) {
   std::vector<control::ControllerKind> out;
   for (const nlohmann::json& k : j) out.push_back(control::controller_kind(k.get<std::string>()));
@@ -96,6 +114,23 @@ void read_campaign(const nlohmann::json& doc, const std::string& file, Design& d
       if (!ds.contains(name)) continue;
       c.dispersions.of[static_cast<std::size_t>(k)] =
           read_distribution(ds.at(name), file, std::string("/campaign/dispersions/") + name);
+    }
+    // Input delay and sensor noise exist in the sampled controller mode only (the simulator
+    // refuses them in continuous mode): a campaign that could draw them is refused here, at the
+    // dispersion, instead of failing every run.
+    const ScenarioSpec& scenario = find_scenario(d, c.scenario);
+    if (scenario.config.mode == sim::ControllerMode::continuous) {
+      for (const campaign::Parameter p :
+           {campaign::Parameter::input_delay_s, campaign::Parameter::rate_noise_sd_deg_s,
+            campaign::Parameter::angle_noise_sd_deg}) {
+        const auto& dist = c.dispersions.of[static_cast<std::size_t>(p)];
+        if (dist && can_be_positive(*dist)) {
+          throw InputError(file, std::string("/campaign/dispersions/") + campaign::parameter_name(p),
+                           "scenario '" + c.scenario +
+                               "' runs the controller in continuous mode, where input delay and "
+                               "sensor noise do not exist (sampled mode only): expected 0");
+        }
+      }
     }
   }
   if (j.contains("requirements")) {

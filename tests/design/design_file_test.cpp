@@ -296,7 +296,24 @@ INSTANTIATE_TEST_SUITE_P(
                    [](json& d) {
                      d["mass"]["inertia_cg_kg_m2"] = {{-1, 0, 0}, {0, -1, 0}, {0, 0, -1}};
                    },
-                   "/mass/inertia_cg_kg_m2", "positive definite"}),
+                   "/mass/inertia_cg_kg_m2", "positive definite"},
+        // A campaign on a continuous-mode scenario cannot draw input delay or sensor noise
+        // (sampled-mode features): refused at the dispersion, not in every run. The shipped
+        // campaign disperses both (delay uniform up to 20 ms, noise constant > 0).
+        SchemaCase{"DelayDispersionOnAContinuousScenario",
+                   [](json& d) {
+                     d["scenarios"]["cg_shift_wings_level"]["controller_mode"] = "continuous";
+                     d["campaign"]["dispersions"].erase("rate_noise_sd_deg_s");
+                     d["campaign"]["dispersions"].erase("angle_noise_sd_deg");
+                   },
+                   "/campaign/dispersions/input_delay_s", "continuous mode"},
+        SchemaCase{"NoiseDispersionOnAContinuousScenario",
+                   [](json& d) {
+                     d["scenarios"]["cg_shift_wings_level"]["controller_mode"] = "continuous";
+                     d["campaign"]["dispersions"]["input_delay_s"] = {{"constant", 0.0},
+                                                                       {"source", "none"}};
+                   },
+                   "/campaign/dispersions/rate_noise_sd_deg_s", "continuous mode"}),
     [](const auto& info) { return info.param.name; });
 
 // Unknown keys: the message lists exactly the keys the schema accepts at that place.
