@@ -225,6 +225,7 @@ void Simulator::sample(double t) {
   // With lagged actuators the forces depend on the plant state only, so the next step's first
   // stage (the same state) can reuse them; ideal actuators take the new command instead.
   sample_forces_valid_ = !config_.ideal_actuators && !continuous();
+  sample_z_ = main_.z;
   control::RateInput in = truth;
   if (noisy_) {
     const long k = std::lround(t / T);
@@ -307,11 +308,11 @@ void Simulator::advance(double t) {
           controller_.output(rate_input(main_.z, main_.cmd, main_.omega_cmd), controller_state_);
     }
   } else {
-    bool first_stage = true;
+    bool reuse_forces =
+        sample_forces_valid_ && (main_.z.array() == sample_z_.array()).all();
     rk4_step(main_.z, t, h, [&](double ts, const Vec& z, Vec& dz) {
-      const bool reuse = first_stage && sample_forces_valid_;
-      plant_derivative(ts, z, main_.cmd, dz, reuse ? &sample_forces_ : nullptr);
-      first_stage = false;
+      plant_derivative(ts, z, main_.cmd, dz, reuse_forces ? &sample_forces_ : nullptr);
+      reuse_forces = false;  // the first stage only
     });
   }
   sample_forces_valid_ = false;

@@ -94,8 +94,10 @@ class Simulator {
   Vec3 last_disturbance_ = Vec3::Zero();
   /// The forces and moments at the flown state of the last sample, reused by the first
   /// Runge-Kutta stage of the next plant step (the same state and, with lagged actuators, the
-  /// same surface positions); valid only from a sample to the step that follows it.
+  /// same surface positions); valid only from a sample to the step that follows it, and only
+  /// while the flown state is still `sample_z_` (a caller may write it through flight()).
   airframe::ForcesMoments sample_forces_;
+  Vec sample_z_;
   bool sample_forces_valid_ = false;
   std::deque<Vec3> delay_line_;  ///< surface commands waiting for the input delay
   long delay_samples_ = 0;
