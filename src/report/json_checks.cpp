@@ -32,6 +32,12 @@ std::vector<std::string> non_finite_pointers(const nlohmann::json& j, std::size_
   return out;
 }
 
+std::vector<std::string> null_non_finite(nlohmann::json& j) {
+  std::vector<std::string> bad = non_finite_pointers(j, static_cast<std::size_t>(-1));
+  for (const std::string& p : bad) j[nlohmann::json::json_pointer(p == "/" ? "" : p)] = nullptr;
+  return bad;
+}
+
 std::string dump_finite(const nlohmann::json& j, int indent) {
   const std::vector<std::string> bad = non_finite_pointers(j, 1);
   if (!bad.empty()) {

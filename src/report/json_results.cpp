@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "l1andi/core/error.hpp"
+#include "l1andi/report/json_checks.hpp"
 
 namespace l1andi::report {
 
@@ -176,6 +177,14 @@ nlohmann::json trim_json(const airframe::AirframeModel& model, const airframe::T
       inputs.push_back("throttle_" + std::to_string(e) + "_" + model.throttle_unit());
     }
     j["B_inputs"] = inputs;
+  }
+  // NaN policy (README "Error policy"): a trim that did not converge may hold non-finite
+  // unknowns and residuals (status infeasible, "the iteration diverged"). They become nulls,
+  // listed in `non_finite`; a converged trim with one is a bug and is left for dump_finite.
+  if (r.status != airframe::TrimStatus::converged &&
+      r.status != airframe::TrimStatus::converged_inaccurate) {
+    const std::vector<std::string> bad = null_non_finite(j);
+    if (!bad.empty()) j["non_finite"] = bad;
   }
   return j;
 }

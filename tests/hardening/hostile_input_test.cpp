@@ -4,18 +4,22 @@
 // names the file and, where there is one, the JSON pointer.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <string>
 #include <vector>
 
+#include "l1andi/airframe/trim.hpp"
 #include "l1andi/campaign/run_log.hpp"
 #include "l1andi/core/error.hpp"
 #include "l1andi/design/design_file.hpp"
 #include "l1andi/design/json_input.hpp"
 #include "l1andi/design/lti_files.hpp"
 #include "l1andi/report/json_checks.hpp"
+#include "l1andi/report/json_results.hpp"
 #include "support/cli.hpp"
 #include "support/design.hpp"
 
@@ -147,6 +151,28 @@ TEST(FuzzFinding, SetOverrideWithInvalidUtf8IsBadInput) {
   EXPECT_TRUE(contains(e.message(), "not valid UTF-8")) << e.what();
   EXPECT_TRUE(design::is_valid_utf8("/description=caf\xc3\xa9"));  // valid two-byte UTF-8
   EXPECT_FALSE(design::is_valid_utf8("\xc3"));                      // truncated sequence
+}
+
+TEST(PropertyFinding, ADivergedTrimListsItsUndefinedValuesInsteadOfSilentNulls) {
+  // cli_hardening_test MutatedInputs.TrimExitsZeroOrTwo, seed 3, case 39: /cg/offset_m/0 =
+  // -1e308 makes the trim iteration diverge (status infeasible); its residuals and unknowns were
+  // NaN and were written as null without a word. Now they are nulls listed in `non_finite`.
+  const design::Design d = design::read_design_text(
+      shipped_text(), "d.json", {design::parse_override("/cg/offset_m/0=-1e308")});
+  const auto model = design::make_airframe(d);
+  const airframe::TrimRequest rq = design::trim_request(d, *model);
+  const airframe::TrimResult r = airframe::trim(
+      *model, rq,
+      airframe::TrimLimits::from(design::actuator_set(d, model->engines()),
+                                 18.0 * 3.14159265358979323846 / 180.0));
+  ASSERT_EQ(r.status, airframe::TrimStatus::infeasible);
+  EXPECT_FALSE(std::isfinite(r.residual_norm));
+  const nlohmann::json j = report::trim_json(*model, rq, r, nullptr);
+  EXPECT_EQ(report::non_finite_pointers(j), std::vector<std::string>{});
+  ASSERT_TRUE(j.contains("non_finite"));
+  EXPECT_NE(std::find(j.at("non_finite").begin(), j.at("non_finite").end(), "/residual_norm"),
+            j.at("non_finite").end());
+  EXPECT_TRUE(j.at("residual_norm").is_null());
 }
 
 // ---- Campaign requirements -------------------------------------------------------------------

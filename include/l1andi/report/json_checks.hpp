@@ -16,6 +16,11 @@ namespace l1andi::report {
 /// clean), in document order; at most `limit` of them.
 std::vector<std::string> non_finite_pointers(const nlohmann::json& j, std::size_t limit = 20);
 
+/// Replaces every non-finite number of `j` by null and returns their pointers (all of them).
+/// For writers whose result has a status that explains them (a trim whose iteration diverged):
+/// the document then says which values are undefined in a `non_finite` list, never silently.
+std::vector<std::string> null_non_finite(nlohmann::json& j);
+
 /// j.dump(indent), after checking that `j` holds no non-finite number; throws
 /// l1andi::Error("internal", …) naming the first such pointer otherwise (a bug: exit 3).
 std::string dump_finite(const nlohmann::json& j, int indent = 2);
