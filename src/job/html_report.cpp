@@ -59,6 +59,29 @@ struct Series {
   bool points = false;  ///< a scatter of dots instead of a line
 };
 
+// Axis ticks at round values: a step of 1, 2 or 5 × 10^k giving about four intervals over
+// [lo, hi], the multiples of it inside the range (a value within 1e-9 steps of 0 printed as 0).
+std::vector<double> nice_ticks(double lo, double hi) {
+  const double raw = (hi - lo) / 4.0;
+  if (!(raw > 0.0) || !std::isfinite(raw)) return {lo};
+  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = 10.0 * magnitude;
+  for (const double m : {1.0, 2.0, 5.0}) {
+    if (m * magnitude >= raw) {
+      step = m * magnitude;
+      break;
+    }
+  }
+  std::vector<double> ticks;
+  const double first = std::ceil(lo / step);
+  for (int i = 0; i < 12; ++i) {
+    const double v = (first + i) * step;
+    if (v > hi + 1e-9 * step) break;
+    ticks.push_back(std::abs(v) < 1e-9 * step ? 0.0 : v);
+  }
+  return ticks;
+}
+
 // A line plot with axes, ticks, units, a legend and optional dashed horizontal limit lines.
 std::string svg_plot(const std::string& title, const std::string& xlabel, const std::string& ylabel,
                      const std::vector<Series>& series, const std::vector<double>& limits = {},
@@ -102,11 +125,12 @@ std::string svg_plot(const std::string& title, const std::string& xlabel, const 
   os << "<text x='" << L << "' y='16' class='t'>" << esc(title) << "</text>";
   os << "<rect x='" << L << "' y='" << T << "' width='" << W - L - R << "' height='" << H - T - B
      << "' fill='none' stroke='#444'/>";
-  os.precision(3);  // tick labels: three significant digits
-  for (int i = 0; i <= 4; ++i) {
-    const double xv = x0 + i * (x1 - x0) / 4, yv = y0 + i * (y1 - y0) / 4;
+  os.precision(4);  // tick labels: round values, at most four significant digits
+  for (const double xv : nice_ticks(x0, x1)) {
     os << "<text x='" << X(xv) << "' y='" << H - B + 14 << "' class='k' text-anchor='middle'>" << xv
        << "</text>";
+  }
+  for (const double yv : nice_ticks(y0, y1)) {
     os << "<text x='" << L - 4 << "' y='" << Y(yv) + 4 << "' class='k' text-anchor='end'>" << yv
        << "</text>";
     os << "<line x1='" << L << "' x2='" << W - R << "' y1='" << Y(yv) << "' y2='" << Y(yv)
