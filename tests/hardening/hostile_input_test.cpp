@@ -155,12 +155,14 @@ TEST(FuzzFinding, SetOverrideWithInvalidUtf8IsBadInput) {
 
 TEST(PropertyFinding, ADivergedTrimListsItsUndefinedValuesInsteadOfSilentNulls) {
   // cli_hardening_test MutatedInputs.TrimExitsZeroOrTwo, seed 3, case 39: /cg/offset_m/0 =
-  // -1e308 makes the trim iteration diverge (status infeasible); its residuals and unknowns were
+  // -1e308 made the trim iteration diverge (status infeasible); its residuals and unknowns were
   // NaN and were written as null without a word. Now they are nulls listed in `non_finite`.
-  const design::Design d = design::read_design_text(
-      shipped_text(), "d.json", {design::parse_override("/cg/offset_m/0=-1e308")});
+  // The offset is set in the request, not the file, so that the writer is tested whatever
+  // range the schema gives the CG offset.
+  const design::Design d = design::read_design_text(shipped_text(), "d.json");
   const auto model = design::make_airframe(d);
-  const airframe::TrimRequest rq = design::trim_request(d, *model);
+  airframe::TrimRequest rq = design::trim_request(d, *model);
+  rq.mass.cg_offset_m(0) = -1e308;
   const airframe::TrimResult r = airframe::trim(
       *model, rq,
       airframe::TrimLimits::from(design::actuator_set(d, model->engines()),
