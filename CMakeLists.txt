@@ -41,7 +41,6 @@ if(L1ANDI_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-
 # ---- Dependencies (all Debian 12 packages; see README "Dependencies") ---------------------
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)
