@@ -188,11 +188,19 @@ void apply_override(nlohmann::json& doc, const Override& o, const std::string& f
   std::reverse(tokens.begin(), tokens.end());
   const nlohmann::json* node = &doc;
   for (const std::string& t : tokens) {
-    // Below a member that does not exist yet, operator[] creates objects (an array only for
-    // the token "0"): nothing large can be allocated there.
-    if (node == nullptr) break;
+    const bool digits = !t.empty() && t.find_first_not_of("0123456789") == std::string::npos;
+    if (node == nullptr) {
+      // Below a member that does not exist yet, operator[] turns the new null into an array for
+      // a numeric token and fills it up to that index (a memory bomb for a large one; found by
+      // the set_override fuzzer): the new array is empty, so only "0" (or "-") is its end.
+      if (digits && t != "0") {
+        throw InputError(file, o.pointer,
+                         "cannot apply --set here: array index '" + t +
+                             "' out of range (a new array has 0 entries)");
+      }
+      continue;
+    }
     if (node->is_array()) {
-      const bool digits = !t.empty() && t.find_first_not_of("0123456789") == std::string::npos;
       if (t != "-" && (!digits || t.size() > 9 || std::stoul(t) > node->size())) {
         throw InputError(file, o.pointer,
                          "cannot apply --set here: array index '" + t + "' out of range (the " +

@@ -99,11 +99,23 @@ TEST(Overrides, AnArrayIndexFarPastTheEndIsRefusedInsteadOfAllocated) {
   EXPECT_TRUE(contains(e.message(), "out of range (the array has 3 entries)")) << e.what();
 }
 
-TEST(Overrides, AnIndexBelowANewMemberCreatesAKeyThatTheSchemaRefuses) {
-  // nlohmann creates an object below a missing member (an array only for "0"): no allocation.
+TEST(Overrides, AnIndexBelowANewMemberIsRefusedInsteadOfAllocated) {
+  // nlohmann's json_pointer operator[] turns a new null into an array for a numeric token and
+  // fills it up to that index. Fuzz finding (set_override, CI of session 3): the pointer
+  // /de/rame/888888888886000006/dei threw std::length_error (exit 3); /new/12345678 allocated
+  // 12 million nulls before the schema refused /new. Both are now refused at the --set.
+  for (const std::string pointer : {"/de/rame/888888888886000006/dei", "/new/12345678"}) {
+    const design::InputError e = catch_input_error([&] {
+      (void)design::read_design_text(shipped_text(), "d.json",
+                                     {design::parse_override(pointer + "=1")});
+    });
+    EXPECT_EQ(e.pointer(), pointer);
+    EXPECT_TRUE(contains(e.message(), "out of range (a new array has 0 entries)")) << e.what();
+  }
+  // Index 0 of a new array is its end: allowed, and then the schema refuses the unknown key.
   const design::InputError e = catch_input_error([] {
     (void)design::read_design_text(shipped_text(), "d.json",
-                                   {design::parse_override("/new/12345678=1")});
+                                   {design::parse_override("/new/0=1")});
   });
   EXPECT_EQ(e.pointer(), "/new");
   EXPECT_TRUE(contains(e.message(), "unknown key")) << e.what();
