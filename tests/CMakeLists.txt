@@ -15,6 +15,10 @@ function(l1andi_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+l1andi_add_test(core_tests
+  core/sincos_test.cpp)
+target_link_libraries(core_tests PRIVATE l1andi_core)
+
 l1andi_add_test(lti_tests
   lti/state_space_test.cpp
   lti/lyapunov_test.cpp

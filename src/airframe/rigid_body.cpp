@@ -25,6 +25,7 @@
 #include <string>
 
 #include "l1andi/core/error.hpp"
+#include "l1andi/core/sincos.hpp"
 
 namespace l1andi::airframe {
 namespace {
@@ -180,9 +181,12 @@ StateVector rigid_body_derivative(const StateVector& x, const MassProperties& ma
   const double u = x(si::u), v = x(si::v), w = x(si::w);
   const double p = x(si::p), q = x(si::q), r = x(si::r);
   const double Fx = fm.force_N.x(), Fy = fm.force_N.y(), Fz = fm.force_N.z();
-  const double sf = std::sin(x(si::phi)), cf = std::cos(x(si::phi));
-  const double st = std::sin(x(si::theta)), ct = std::cos(x(si::theta));
-  const double ss = std::sin(x(si::psi)), cs = std::cos(x(si::psi));
+  // Table-and-series sines and cosines (core/sincos.hpp: within 2 ulp + 2⁻⁵⁸ of exact, a quarter
+  // of libm's cost; this is the plant's hottest trigonometry).
+  const SinCos phi = sincos(x(si::phi)), theta = sincos(x(si::theta)), psi = sincos(x(si::psi));
+  const double sf = phi.sin, cf = phi.cos;
+  const double st = theta.sin, ct = theta.cos;
+  const double ss = psi.sin, cs = psi.cos;
 
   // (ii) with its right-hand side simplified exactly (see the top of this file):
   //   J_cg ω̇ = M_O − Δr×F − ω×(J_cg ω),

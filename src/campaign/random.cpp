@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "l1andi/core/sincos.hpp"
+
 namespace l1andi::campaign {
 namespace {
 
@@ -34,7 +36,7 @@ double normal_at(std::uint64_t seed, std::uint64_t run, std::uint32_t purpose,
                  std::uint32_t index) {
   const auto r = block(seed, run, purpose, index);
   const double u1 = to_unit(r[0], r[1]), u2 = to_unit(r[2], r[3]);
-  return std::sqrt(-2.0 * std::log(1.0 - u1)) * std::cos(2.0 * std::numbers::pi * u2);
+  return std::sqrt(-2.0 * std::log(1.0 - u1)) * sincos(2.0 * std::numbers::pi * u2).cos;
 }
 
 std::array<double, 2> normal_pair_at(std::uint64_t seed, std::uint64_t run, std::uint32_t purpose,
@@ -43,7 +45,9 @@ std::array<double, 2> normal_pair_at(std::uint64_t seed, std::uint64_t run, std:
   const double u1 = to_unit(r[0], r[1]), u2 = to_unit(r[2], r[3]);
   const double radius = std::sqrt(-2.0 * std::log(1.0 - u1));
   const double angle = 2.0 * std::numbers::pi * u2;
-  return {radius * std::cos(angle), radius * std::sin(angle)};
+  // The angle is in [0, 2π): core/sincos.hpp's table (within 2 ulp + 2⁻⁵⁸ of exact).
+  const SinCos sc = sincos(angle);
+  return {radius * sc.cos, radius * sc.sin};
 }
 
 }  // namespace l1andi::campaign
