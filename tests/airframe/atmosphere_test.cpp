@@ -6,9 +6,11 @@
 // than that (a wrong constant, a wrong exponent) is a real discrepancy.
 #include "l1andi/airframe/atmosphere.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -74,6 +76,32 @@ TEST(IsaTroposphere, SatisfiesTheHydrostaticLaw) {
     const double expected = -isa_troposphere(h).density_kg_m3 * kStandardGravity;
     EXPECT_NEAR(dp_dh / expected, 1.0, kRelTol) << "h = " << h << " m";
   }
+}
+
+TEST(IsaTroposphere, PressureEqualsTheClosedFormInLongDoubleToTwoUlp) {
+  // The table-and-series pressure (atmosphere.cpp) against p0 (T/T0)^n evaluated in long double
+  // (64-bit significand) from the exact T = T0 − L h, at 20 000 altitudes spread over the range
+  // plus the grid nodes and the cell edges (h_k ± 32 m), where the series' argument is largest.
+  // Derived error: 0.5 ulp (node value) + 0.5 ulp (final rounding) + a few ε·|x| (series), so
+  // 2 ulp is a bound with margin (measured: 1.37 ulp at 200 000 altitudes; the former
+  // exp(n ln θ) of the rounded T was off by up to 9.2 ulp).
+  const long double T0 = 288.15L, L = 0.0065L;
+  const long double n = static_cast<long double>(kStandardGravity / (287.05287 * 0.0065));
+  std::vector<double> altitudes;
+  for (int i = 0; i <= 20000; ++i) altitudes.push_back(-500.0 + 11500.0 * i / 20000.0);
+  for (int k = -7; k <= 171; ++k) {
+    for (double d : {0.0, -32.0, 32.0, -31.999, 31.999}) altitudes.push_back(64.0 * k + d);
+  }
+  double worst_ulp = 0.0;
+  for (const double h : altitudes) {
+    if (!(h >= kIsaMinAltitude_m && h <= kIsaMaxAltitude_m)) continue;
+    const long double exact = 101325.0L * std::pow((T0 - L * h) / T0, n);
+    const double got = isa_troposphere(h).pressure_Pa;
+    const double ulp = std::nextafter(static_cast<double>(exact), 1e9) - static_cast<double>(exact);
+    worst_ulp = std::max(worst_ulp,
+                         static_cast<double>(std::fabs(static_cast<long double>(got) - exact) / ulp));
+  }
+  EXPECT_LE(worst_ulp, 2.0);
 }
 
 TEST(IsaTroposphere, AcceptsTheEndsOfTheRange) {
