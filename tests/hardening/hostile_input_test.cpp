@@ -203,6 +203,20 @@ TEST(CampaignRequirements, AMalformedMetricPointerIsBadInputAtItsKey) {
   EXPECT_TRUE(contains(e.message(), "expected a JSON pointer")) << e.what();
 }
 
+TEST(CampaignRequirements, AConfidenceBelowOneHalfIsBadInputAtItsKey) {
+  // Found by VerdictExitCodes (cli_hardening_test.cpp): the schema allowed (0, 1), the
+  // statistics need [0.5, 1) and threw after every run had been flown: exit 3, no summary.
+  const design::InputError e = catch_input_error([] {
+    (void)design::read_design_text(
+        shipped_text(), "d.json",
+        {design::parse_override("/campaign/requirements/0/confidence=0.3")});
+  });
+  EXPECT_EQ(e.pointer(), "/campaign/requirements/0/confidence");
+  EXPECT_NO_THROW((void)design::read_design_text(
+      shipped_text(), "d.json",
+      {design::parse_override("/campaign/requirements/0/confidence=0.5")}));
+}
+
 TEST(CampaignRequirements, RunsAboveTheDocumentedMaximumAreRefusedByTheSchema) {
   const design::InputError e = catch_input_error([] {
     (void)design::read_design_text(shipped_text(), "d.json",
