@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "cli_options.hpp"
+#include "exit_codes.hpp"
 #include "l1andi/campaign/campaign.hpp"
 #include "l1andi/design/design_file.hpp"
 #include "l1andi/design/json_input.hpp"
@@ -63,6 +64,22 @@ void parse_shard(const std::string& text, int& k, int& n) {
   if (n < 1 || k < 0 || k >= n) {
     throw design::InputError("--shard", "", "expected K/N with 0 <= K < N, got '" + s + "'");
   }
+}
+
+// The exit code of a summary (campaign and merge): kExitVerdictFailed when any requirement of
+// any controller flown has the verdict FAIL (one line on stderr naming them), else kExitOk
+// (PASS and INCONCLUSIVE). Called after summary.json is written and printed.
+int exit_code_of(const nlohmann::json& summary, const char* command) {
+  std::string failing;
+  for (const nlohmann::json& q : summary.at("requirements")) {
+    if (q.at("verdict") != "FAIL") continue;
+    failing += (failing.empty() ? "" : ", ") + q.at("id").get<std::string>() + " (" +
+               q.at("controller").get<std::string>() + ")";
+  }
+  if (failing.empty()) return kExitOk;
+  std::fprintf(stderr, "l1andi %s: verdict FAIL: %s: exit %d\n", command, failing.c_str(),
+               kExitVerdictFailed);
+  return kExitVerdictFailed;
 }
 
 }  // namespace
@@ -131,14 +148,17 @@ int run_campaign_cli(const CampaignOptionsCli& o) {
   const nlohmann::json summary = campaign::run_campaign(d, c, opt);
   if (shown) std::fprintf(stderr, "\n");
   std::cout << summary.dump(2) << "\n";
-  return 0;
+  std::cout.flush();  // the summary before the verdict line on stderr
+  return exit_code_of(summary, "campaign");
 }
 
 int run_merge_cli(const CampaignOptionsCli& o) {
   const design::Design d = load(o.design, o.sets);
-  std::cout << campaign::merge_campaigns(o.merge_dirs, o.output_dir, d, spec_of(d, o)).dump(2)
-            << "\n";
-  return 0;
+  const nlohmann::json summary =
+      campaign::merge_campaigns(o.merge_dirs, o.output_dir, d, spec_of(d, o));
+  std::cout << summary.dump(2) << "\n";
+  std::cout.flush();
+  return exit_code_of(summary, "merge");
 }
 
 int replay_campaign_run(const std::string& design, const std::vector<std::string>& sets, long run) {

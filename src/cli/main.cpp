@@ -1,8 +1,8 @@
-// l1andi — command-line front end. Exit codes (README "Error policy"): 0 success; 1 reserved
-// for a failed verdict; 2 bad input or usage (one line on stderr naming the file, the JSON
-// pointer and what was expected; nothing on stdout); 3 internal failure (a bug, or the machine
-// ran out of memory). CLI11's own codes (100-127) are mapped onto this scheme. No exception
-// leaves main().
+// l1andi — command-line front end. Exit codes (README "Error policy", exit_codes.hpp): 0 success;
+// 1 a verdict failed (run, campaign, merge; all output written); 2 bad input or usage (one line
+// on stderr naming the file, the JSON pointer and what was expected; nothing on stdout); 3
+// internal failure (a bug, or the machine ran out of memory). CLI11's own codes (100-127) are
+// mapped onto this scheme. No exception leaves main().
 
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "campaign_command.hpp"
+#include "exit_codes.hpp"
 #include "l1andi/airframe/linearise.hpp"
 #include "l1andi/airframe/trim.hpp"
 #include "l1andi/analysis/l1_design.hpp"
@@ -31,9 +32,9 @@
 
 namespace {
 
-constexpr int kExitOk = 0;
-constexpr int kExitBadInput = 2;
-constexpr int kExitInternal = 3;
+using l1andi::cli::kExitBadInput;
+using l1andi::cli::kExitInternal;
+using l1andi::cli::kExitOk;
 
 struct CommonOptions {
   std::string input;

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli_options.hpp"
+#include "exit_codes.hpp"
 #include "l1andi/design/json_input.hpp"
 #include "l1andi/job/main_job.hpp"
 
@@ -47,7 +48,15 @@ int run_main_job_cli(const RunOptions& o) {
   std::cout << nlohmann::json{{"verdict", r.at("verdict")}, {"requirements", r.at("requirements")}}
                    .dump(2)
             << "\n";
-  return 0;
+  // report.json and report.html are complete on disk (run_main_job renamed them into place).
+  // FAIL is exit 1; INCONCLUSIVE is not a failure (exit 0, the verdict says it).
+  const nlohmann::json& v = r.at("verdict");
+  if (v.at("overall") != "FAIL") return kExitOk;
+  std::string ids;
+  for (const nlohmann::json& id : v.at("failing"))
+    ids += (ids.empty() ? "" : ", ") + id.get<std::string>();
+  std::fprintf(stderr, "l1andi run: verdict FAIL (%s): exit %d\n", ids.c_str(), kExitVerdictFailed);
+  return kExitVerdictFailed;
 }
 
 }  // namespace l1andi::cli

@@ -1,4 +1,5 @@
-// `l1andi run`: an interrupted run leaves no report; bad input is exit 2.
+// `l1andi run`: an interrupted run leaves no report; the exit code follows the overall verdict
+// (1 for FAIL, after both report files are written; 0 for INCONCLUSIVE); bad input is exit 2.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -6,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "support/cli.hpp"
@@ -58,6 +61,68 @@ TEST_F(RunCli, InterruptedRunLeavesNoReport) {
   for (const auto& e : fs::directory_iterator(out)) {
     EXPECT_EQ(e.path().filename().string().rfind("report", 0), std::string::npos) << e.path();
   }
+}
+
+// The shortened job of tests/job/main_job_test.cpp: 4-s scenarios, 3 campaign runs, paper gains.
+std::string short_job(const fs::path& out) {
+  std::string a =
+      "run " + quote(kCruise) + " --skip-tune --runs 3 --threads 2 -o " + quote(out.string());
+  for (const char* s :
+       {"cg_shift_wings_level", "rate_commands", "attitude_commands", "rate_commands_saturating"}) {
+    for (const char* set :
+         {"/duration_s=4", "/cg_shift/time_s=2", "/metrics_event_s=2", "/commands=[]"}) {
+      a += " --set " + quote(std::string("/scenarios/") + s + set);
+    }
+  }
+  return a + " --set '/campaign/dispersions/shift_time_s={\"uniform\":{\"min\":1,\"max\":2}}'";
+}
+
+// Both report files on disk are complete; returns report.json.
+nlohmann::json complete_reports(const fs::path& out) {
+  const std::string text = l1andi::testing::slurp(out / "report.json");
+  EXPECT_TRUE(nlohmann::json::accept(text)) << text.size() << " bytes";
+  const std::string html = l1andi::testing::slurp(out / "report.html");
+  EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
+  EXPECT_TRUE(html.size() > 8 && html.compare(html.size() - 8, 8, "</html>\n") == 0);
+  return nlohmann::json::accept(text) ? nlohmann::json::parse(text) : nlohmann::json();
+}
+
+// A campaign requirement no run can meet (peak roll-rate error at most 0), and the paper gains'
+// damping 0.032 below zeta_min: the verdict FAIL is exit 1, with both reports complete, stdout
+// as always, and the failing IDs in the last stderr line.
+TEST_F(RunCli, AFailedVerdictExitsOneAfterWritingBothReports) {
+  const fs::path out = dir_ / "fail";
+  const auto r = run(short_job(out) + " --set /campaign/requirements/0/max=0");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const nlohmann::json report = complete_reports(out);
+  ASSERT_TRUE(report.is_object());
+  const nlohmann::json& v = report.at("verdict");
+  EXPECT_EQ(v.at("overall"), "FAIL");
+  const std::vector<std::string> failing = v.at("failing");
+  EXPECT_NE(std::find(failing.begin(), failing.end(), "REQ-RATE-1"), failing.end());
+  EXPECT_NE(std::find(failing.begin(), failing.end(), "REQ-L1-DAMPING"), failing.end());
+  EXPECT_EQ(nlohmann::json::parse(r.out).at("verdict"), v);
+  std::string ids;
+  for (const std::string& id : failing) ids += (ids.empty() ? "" : ", ") + id;
+  const std::string last = "l1andi run: verdict FAIL (" + ids + "): exit 1\n";
+  EXPECT_TRUE(r.err.size() >= last.size() &&
+              r.err.compare(r.err.size() - last.size(), last.size(), last) == 0)
+      << r.err;
+}
+
+// zeta_min lowered below the paper gains' 0.032 and one campaign requirement that 3 runs cannot
+// prove at 0.99 (lower bound 0.37) nor refute: INCONCLUSIVE overall, exit 0.
+TEST_F(RunCli, AnInconclusiveVerdictExitsZero) {
+  const fs::path out = dir_ / "inconclusive";
+  const auto r = run(short_job(out) +
+                     " --set /tuning/zeta_min=0.01 --set '/campaign/requirements=[{\"id\":"
+                     "\"REQ-T\",\"metric\":\"/p/peak_abs_error_after_event\",\"max\":1000,"
+                     "\"probability\":0.99,\"confidence\":0.95}]'");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json report = complete_reports(out);
+  ASSERT_TRUE(report.is_object());
+  EXPECT_EQ(report.at("verdict").at("overall"), "INCONCLUSIVE") << report.at("verdict");
+  EXPECT_EQ(r.err.find("verdict FAIL"), std::string::npos) << r.err;
 }
 
 TEST_F(RunCli, UnknownDesignKeyIsBadInput) {
