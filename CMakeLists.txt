@@ -61,7 +61,8 @@ configure_file(include/l1andi/core/version.hpp.in
 # One static library per module; lower layers never link higher ones (see DESIGN.md).
 add_library(l1andi_core
   src/core/error.cpp
-  src/core/sincos.cpp)
+  src/core/sincos.cpp
+  src/core/atan2.cpp)
 target_include_directories(l1andi_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(l1andi_core PUBLIC Eigen3::Eigen)

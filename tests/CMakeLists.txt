@@ -16,7 +16,8 @@ function(l1andi_add_test name)
 endfunction()
 
 l1andi_add_test(core_tests
-  core/sincos_test.cpp)
+  core/sincos_test.cpp
+  core/atan2_test.cpp)
 target_link_libraries(core_tests PRIVATE l1andi_core)
 
 l1andi_add_test(lti_tests
@@ -101,12 +102,14 @@ target_link_libraries(job_tests PRIVATE l1andi_job valijson)
 target_compile_options(job_tests PRIVATE -Wno-array-bounds -Wno-restrict -Wno-stringop-overflow)
 
 # Hardening (issue 8): hostile inputs and fuzz regressions, property tests over random inputs,
-# the CLI on mutated files, escaping and the NaN policy of the report.
+# the CLI on mutated files, escaping and the NaN policy of the report, every output file under
+# SIGKILL at random points.
 l1andi_add_test(hardening_tests
   hardening/hostile_input_test.cpp
   hardening/random_property_test.cpp
   hardening/cli_hardening_test.cpp
-  hardening/report_escaping_test.cpp)
+  hardening/report_escaping_test.cpp
+  hardening/kill_test.cpp)
 add_dependencies(hardening_tests l1andi)
 target_link_libraries(hardening_tests PRIVATE l1andi_design l1andi_campaign_log l1andi_report
                       l1andi_app l1andi_job)
