@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "l1andi/core/error.hpp"
+#include "l1andi/core/round.hpp"
 #include "l1andi/core/types.hpp"
 
 namespace l1andi::airframe {
@@ -76,7 +77,7 @@ const std::array<PressureNode, kLastNode - kFirstNode + 1>& pressure_nodes() {
 }
 
 double pressure_Pa(double altitude_m) {
-  const double k = std::nearbyint(altitude_m * (1.0 / kNodeSpacing_m));
+  const double k = round_to_integer(altitude_m * (1.0 / kNodeSpacing_m));
   const double dh = altitude_m - k * kNodeSpacing_m;  // exact
   const PressureNode& node = pressure_nodes()[static_cast<std::size_t>(static_cast<int>(k) - kFirstNode)];
   const double x = kLapseRate_K_m * dh / node.temperature_K;

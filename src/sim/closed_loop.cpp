@@ -324,7 +324,9 @@ void Simulator::advance(double t) {
 }
 
 namespace {
-std::string outside_envelope(const Vec& z, double V_trim) {
+// The reason a state is outside the simulated envelope, or nullptr (checked after every plant
+// step: no string is built unless the run stops).
+const char* outside_envelope(const Vec& z, double V_trim) {
   if (!z.allFinite()) return "non-finite state";
   if (z.segment<3>(si::p).cwiseAbs().maxCoeff() > 5.0) return "body rate above 5 rad/s";
   const double V = z.segment<3>(si::u).norm();
@@ -333,20 +335,19 @@ std::string outside_envelope(const Vec& z, double V_trim) {
   if (h < airframe::kIsaMinAltitude_m || h > airframe::kIsaMaxAltitude_m) {
     return "altitude outside the ISA troposphere";
   }
-  return {};
+  return nullptr;
 }
 }  // namespace
 
 std::string Simulator::divergence() const {
-  std::string why = outside_envelope(main_.z, V_trim_);
-  if (why.empty() && continuous() && !controller_state_.allFinite()) {
-    why = "non-finite controller state";
+  if (const char* why = outside_envelope(main_.z, V_trim_)) return why;
+  if (continuous() && !controller_state_.allFinite()) return "non-finite controller state";
+  if (reference_) {
+    if (const char* why = outside_envelope(reference_->flight.z, V_trim_)) {
+      return std::string("reference system: ") + why;
+    }
   }
-  if (why.empty() && reference_) {
-    why = outside_envelope(reference_->flight.z, V_trim_);
-    if (!why.empty()) why = "reference system: " + why;
-  }
-  return why;
+  return {};
 }
 
 bool Simulator::surface_on_limit() const {

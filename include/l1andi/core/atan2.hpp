@@ -23,6 +23,8 @@
 // reproducible.
 #include <cmath>
 
+#include "l1andi/core/round.hpp"
+
 namespace l1andi {
 
 /// |y/x| up to which the table is used (beyond: libm).
@@ -41,7 +43,7 @@ inline double table_atan2(double y, double x) {
   if (y == 0.0) return y;  // atan2(±0, x > 0) = ±0
   static const double* const table = detail::atan_table();
   const double t = y / x;
-  const double k = std::nearbyint(t * detail::kAtanStepsPerUnit);
+  const double k = round_to_integer(t * detail::kAtanStepsPerUnit);
   const double tk = k * (1.0 / detail::kAtanStepsPerUnit);
   const double r = k == 0.0 ? t : (t - tk) / (1.0 + t * tk);
   const double r2 = r * r;

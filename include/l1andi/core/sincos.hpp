@@ -25,6 +25,8 @@
 // reproducible.
 #include <cmath>
 
+#include "l1andi/core/round.hpp"
+
 namespace l1andi {
 
 struct SinCos {
@@ -49,7 +51,7 @@ const SinCosEntry* sincos_table();
 inline SinCos sincos(double x) {
   if (!(std::fabs(x) <= kSinCosTableRange_rad)) return {std::sin(x), std::cos(x)};
   static const detail::SinCosEntry* const table = detail::sincos_table();
-  const double k = std::nearbyint(x * detail::kSinCosStepsPerRad);
+  const double k = round_to_integer(x * detail::kSinCosStepsPerRad);
   const double d = x - k * (1.0 / detail::kSinCosStepsPerRad);  // exact
   const double d2 = d * d;
   const double sin_d = d + d * d2 * (-1.0 / 6.0 + d2 * (1.0 / 120.0 + d2 * (-1.0 / 5040.0)));
