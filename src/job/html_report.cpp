@@ -9,10 +9,16 @@
 namespace l1andi::job {
 namespace {
 
+// Text for element content and for attribute values in either quote: each of the five characters
+// with a meaning there as a character reference. '\'' too: the page quotes its attributes with it
+// (id='…', aria-label='…'); found by tests/fuzz/report_strings_fuzzer.cpp.
 std::string esc(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
+      case '\'':
+        o += "&#39;";
+        break;
       case '<':
         o += "&lt;";
         break;

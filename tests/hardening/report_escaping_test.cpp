@@ -14,6 +14,7 @@
 #include "l1andi/job/main_job.hpp"
 #include "l1andi/report/json_checks.hpp"
 #include "support/cli.hpp"
+#include "support/minimal_report.hpp"
 
 namespace l1andi {
 namespace {
@@ -68,6 +69,35 @@ TEST_F(ReportEscaping, AScriptNamedDesignAppearsAsTextAndTheReportHasNoNaN) {
   EXPECT_EQ(html.find("script-src"), std::string::npos);
 
   EXPECT_EQ(report::non_finite_pointers(r), std::vector<std::string>{});
+}
+
+long count(const std::string& s, char c) {
+  return static_cast<long>(std::count(s.begin(), s.end(), c));
+}
+
+// The fuzz target's oracle (tests/fuzz/report_strings_fuzzer.cpp) on its corpus entry
+// single_quote_attribute.txt: the text in every free-text field of the smallest complete report
+// adds no '<', '>', '"' or '\'' to the page and one '&' per special character and place. The
+// finding: '\'' was written raw, and the page quotes attributes with it (id='…', aria-label='…'),
+// so a scenario or requirement named `x' onmouseover='…` left the attribute (scripts stayed
+// blocked by the CSP).
+TEST(ReportEscapingFuzzFinding, ASingleQuoteCannotLeaveAnAttribute) {
+  const auto render = [](const std::string& x) {
+    return job::render_html(testing::minimal_report(x), testing::minimal_traces(x));
+  };
+  const std::string empty = render("");
+  const long places = count(render("&"), '&') - count(empty, '&');
+  ASSERT_GT(places, 10);
+  const std::string x = "x' onmouseover='alert(1)";
+  const std::string html = render(x);
+  for (char c : {'<', '>', '"', '\''}) EXPECT_EQ(count(html, c), count(empty, c)) << c;
+  EXPECT_EQ(count(html, '&'), count(empty, '&') + 2 * places);
+  EXPECT_NE(html.find("<tr id='x&#39; onmouseover=&#39;alert(1)-req1'>"), std::string::npos);
+  // And a text with every special character.
+  const std::string all = "<script>&amp;\"'</script>";
+  const std::string page = render(all);
+  for (char c : {'<', '>', '"', '\''}) EXPECT_EQ(count(page, c), count(empty, c)) << c;
+  EXPECT_EQ(count(page, '&'), count(empty, '&') + 7 * places);
 }
 
 }  // namespace
