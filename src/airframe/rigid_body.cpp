@@ -21,6 +21,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 #include <string>
 
@@ -96,7 +97,10 @@ InertiaMemo& inertia_memo() {
 }
 bool inertia_is_memoised(const Mat3& J_cg) {
   const InertiaMemo& memo = inertia_memo();
-  return memo.valid && (J_cg.array() == memo.J.array()).all();
+  // Bitwise equality (memcmp inlines to a few vector compares; Eigen's == is an unrolled chain of
+  // nine scalar compares). It differs from == only for ±0 (a miss: recomputed, same result) and
+  // NaN (never memoised: memoise_inertia validates first).
+  return memo.valid && std::memcmp(J_cg.data(), memo.J.data(), sizeof(double) * 9) == 0;
 }
 void validate_finite_inertia(const Mat3& J_cg) {
   if (!J_cg.allFinite()) {

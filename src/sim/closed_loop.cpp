@@ -309,7 +309,8 @@ void Simulator::advance(double t) {
     }
   } else {
     bool reuse_forces =
-        sample_forces_valid_ && (main_.z.array() == sample_z_.array()).all();
+        sample_forces_valid_ && main_.z.size() == sample_z_.size() &&
+        std::equal(main_.z.data(), main_.z.data() + main_.z.size(), sample_z_.data());
     rk4_step(main_.z, t, h, [&](double ts, const Vec& z, Vec& dz) {
       plant_derivative(ts, z, main_.cmd, dz, reuse_forces ? &sample_forces_ : nullptr);
       reuse_forces = false;  // the first stage only
@@ -327,7 +328,9 @@ namespace {
 // The reason a state is outside the simulated envelope, or nullptr (checked after every plant
 // step: no string is built unless the run stops).
 const char* outside_envelope(const Vec& z, double V_trim) {
-  if (!z.allFinite()) return "non-finite state";
+  // One vectorised sum first: it is finite whenever every entry is (barring overflow beyond
+  // 1e308, where the exact test below decides); the exact test runs only if it is not.
+  if (!std::isfinite(z.sum()) && !z.allFinite()) return "non-finite state";
   if (z.segment<3>(si::p).cwiseAbs().maxCoeff() > 5.0) return "body rate above 5 rad/s";
   const double V = z.segment<3>(si::u).norm();
   if (V < 0.3 * V_trim || V > 3.0 * V_trim) return "airspeed outside 0.3 ... 3 x trim";
