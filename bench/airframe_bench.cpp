@@ -1,15 +1,22 @@
 // Speed of the plant model and the trim. Figures for the README, with ratios measured in the
 // same run: the full plant derivative (ISA + RCAM aerodynamics/propulsion + rigid body with CG
-// offset) against its parts, and the Newton trim against the Ipopt trim.
+// offset) against its parts, the Newton trim against the Ipopt trim, and the table-and-series
+// elementary functions (core/sincos.hpp, core/atan2.hpp, the ISA pressure) against libm on the
+// same 1024 arguments.
 //
 //   build/bench/l1andi_airframe_bench
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <numbers>
+#include <random>
+#include <vector>
 
 #include "l1andi/airframe/rcam.hpp"
 #include "l1andi/airframe/trim.hpp"
+#include "l1andi/core/atan2.hpp"
+#include "l1andi/core/sincos.hpp"
 
 namespace {
 
@@ -86,6 +93,96 @@ void BM_TrimIpopt(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(trim(s.model, s.rq, s.limits, TrimSolver::ipopt));
 }
 BENCHMARK(BM_TrimIpopt)->Unit(benchmark::kMicrosecond);
+
+// ── Elementary functions: table and series against libm (same arguments, same run) ──────────
+// 1024 arguments spread like a dispersed flight: attitude angles in ±0.5 rad, w/u in ±0.3,
+// altitudes in 0 … 3000 m (each call a new value, so no memo hits).
+std::vector<double> arguments(double lo, double hi) {
+  std::vector<double> v;
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> d(lo, hi);
+  for (int i = 0; i < 1024; ++i) v.push_back(d(rng));
+  return v;
+}
+
+void BM_SinCos_Table(benchmark::State& state) {
+  const std::vector<double> x = arguments(-0.5, 0.5);
+  for (auto _ : state) {
+    double acc = 0.0;
+    for (double a : x) {
+      const l1andi::SinCos sc = l1andi::sincos(a);
+      acc += sc.sin + sc.cos;
+    }
+    benchmark::DoNotOptimize(acc);
+  }
+  state.SetItemsProcessed(state.iterations() * 1024);
+}
+BENCHMARK(BM_SinCos_Table);
+
+void BM_SinCos_Libm(benchmark::State& state) {
+  const std::vector<double> x = arguments(-0.5, 0.5);
+  for (auto _ : state) {
+    double acc = 0.0;
+    for (double a : x) acc += std::sin(a) + std::cos(a);
+    benchmark::DoNotOptimize(acc);
+  }
+  state.SetItemsProcessed(state.iterations() * 1024);
+}
+BENCHMARK(BM_SinCos_Libm);
+
+void BM_Atan2_Table(benchmark::State& state) {
+  const std::vector<double> t = arguments(-0.3, 0.3);
+  for (auto _ : state) {
+    double acc = 0.0;
+    for (double r : t) acc += l1andi::table_atan2(r * 80.0, 80.0);
+    benchmark::DoNotOptimize(acc);
+  }
+  state.SetItemsProcessed(state.iterations() * 1024);
+}
+BENCHMARK(BM_Atan2_Table);
+
+void BM_Atan2_Libm(benchmark::State& state) {
+  const std::vector<double> t = arguments(-0.3, 0.3);
+  for (auto _ : state) {
+    double acc = 0.0;
+    for (double r : t) acc += std::atan2(r * 80.0, 80.0);
+    benchmark::DoNotOptimize(acc);
+  }
+  state.SetItemsProcessed(state.iterations() * 1024);
+}
+BENCHMARK(BM_Atan2_Libm);
+
+void BM_IsaTable(benchmark::State& state) {
+  const std::vector<double> h = arguments(0.0, 3000.0);
+  for (auto _ : state) {
+    double acc = 0.0;
+    for (double a : h) {
+      const AirData air = isa_troposphere(a);
+      acc += air.pressure_Pa + air.density_kg_m3 + air.speed_of_sound_m_s;
+    }
+    benchmark::DoNotOptimize(acc);
+  }
+  state.SetItemsProcessed(state.iterations() * 1024);
+}
+BENCHMARK(BM_IsaTable);
+
+// The former pressure formula, p0 exp(n ln(T/T0)), with the rest of isa_troposphere's work
+// (ρ = p/(R T), a = √(γ R T)), without its range check and memo.
+void BM_IsaExpLog(benchmark::State& state) {
+  const std::vector<double> h = arguments(0.0, 3000.0);
+  const double n = 9.80665 / (287.05287 * 0.0065);
+  for (auto _ : state) {
+    double acc = 0.0;
+    for (double a : h) {
+      const double T = 288.15 - 0.0065 * a;
+      const double p = 101325.0 * std::exp(n * std::log(T / 288.15));
+      acc += p + p / (287.05287 * T) + std::sqrt(1.4 * 287.05287 * T);
+    }
+    benchmark::DoNotOptimize(acc);
+  }
+  state.SetItemsProcessed(state.iterations() * 1024);
+}
+BENCHMARK(BM_IsaExpLog);
 
 }  // namespace
 
