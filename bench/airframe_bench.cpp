@@ -105,82 +105,57 @@ std::vector<double> arguments(double lo, double hi) {
   return v;
 }
 
-void BM_SinCos_Table(benchmark::State& state) {
-  const std::vector<double> x = arguments(-0.5, 0.5);
+// f summed over the arguments per iteration (the sum keeps every call alive).
+template <class F>
+void over(benchmark::State& state, const std::vector<double>& x, F f) {
   for (auto _ : state) {
     double acc = 0.0;
-    for (double a : x) {
-      const l1andi::SinCos sc = l1andi::sincos(a);
-      acc += sc.sin + sc.cos;
-    }
+    for (double a : x) acc += f(a);
     benchmark::DoNotOptimize(acc);
   }
-  state.SetItemsProcessed(state.iterations() * 1024);
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(x.size()));
+}
+
+void BM_SinCos_Table(benchmark::State& state) {
+  over(state, arguments(-0.5, 0.5), [](double a) {
+    const l1andi::SinCos sc = l1andi::sincos(a);
+    return sc.sin + sc.cos;
+  });
 }
 BENCHMARK(BM_SinCos_Table);
 
 void BM_SinCos_Libm(benchmark::State& state) {
-  const std::vector<double> x = arguments(-0.5, 0.5);
-  for (auto _ : state) {
-    double acc = 0.0;
-    for (double a : x) acc += std::sin(a) + std::cos(a);
-    benchmark::DoNotOptimize(acc);
-  }
-  state.SetItemsProcessed(state.iterations() * 1024);
+  over(state, arguments(-0.5, 0.5), [](double a) { return std::sin(a) + std::cos(a); });
 }
 BENCHMARK(BM_SinCos_Libm);
 
 void BM_Atan2_Table(benchmark::State& state) {
-  const std::vector<double> t = arguments(-0.3, 0.3);
-  for (auto _ : state) {
-    double acc = 0.0;
-    for (double r : t) acc += l1andi::table_atan2(r * 80.0, 80.0);
-    benchmark::DoNotOptimize(acc);
-  }
-  state.SetItemsProcessed(state.iterations() * 1024);
+  over(state, arguments(-0.3, 0.3), [](double t) { return l1andi::table_atan2(t * 80.0, 80.0); });
 }
 BENCHMARK(BM_Atan2_Table);
 
 void BM_Atan2_Libm(benchmark::State& state) {
-  const std::vector<double> t = arguments(-0.3, 0.3);
-  for (auto _ : state) {
-    double acc = 0.0;
-    for (double r : t) acc += std::atan2(r * 80.0, 80.0);
-    benchmark::DoNotOptimize(acc);
-  }
-  state.SetItemsProcessed(state.iterations() * 1024);
+  over(state, arguments(-0.3, 0.3), [](double t) { return std::atan2(t * 80.0, 80.0); });
 }
 BENCHMARK(BM_Atan2_Libm);
 
 void BM_IsaTable(benchmark::State& state) {
-  const std::vector<double> h = arguments(0.0, 3000.0);
-  for (auto _ : state) {
-    double acc = 0.0;
-    for (double a : h) {
-      const AirData air = isa_troposphere(a);
-      acc += air.pressure_Pa + air.density_kg_m3 + air.speed_of_sound_m_s;
-    }
-    benchmark::DoNotOptimize(acc);
-  }
-  state.SetItemsProcessed(state.iterations() * 1024);
+  over(state, arguments(0.0, 3000.0), [](double h) {
+    const AirData air = isa_troposphere(h);
+    return air.pressure_Pa + air.density_kg_m3 + air.speed_of_sound_m_s;
+  });
 }
 BENCHMARK(BM_IsaTable);
 
 // The former pressure formula, p0 exp(n ln(T/T0)), with the rest of isa_troposphere's work
 // (ρ = p/(R T), a = √(γ R T)), without its range check and memo.
 void BM_IsaExpLog(benchmark::State& state) {
-  const std::vector<double> h = arguments(0.0, 3000.0);
-  const double n = 9.80665 / (287.05287 * 0.0065);
-  for (auto _ : state) {
-    double acc = 0.0;
-    for (double a : h) {
-      const double T = 288.15 - 0.0065 * a;
-      const double p = 101325.0 * std::exp(n * std::log(T / 288.15));
-      acc += p + p / (287.05287 * T) + std::sqrt(1.4 * 287.05287 * T);
-    }
-    benchmark::DoNotOptimize(acc);
-  }
-  state.SetItemsProcessed(state.iterations() * 1024);
+  over(state, arguments(0.0, 3000.0), [](double h) {
+    const double n = 9.80665 / (287.05287 * 0.0065);
+    const double T = 288.15 - 0.0065 * h;
+    const double p = 101325.0 * std::exp(n * std::log(T / 288.15));
+    return p + p / (287.05287 * T) + std::sqrt(1.4 * 287.05287 * T);
+  });
 }
 BENCHMARK(BM_IsaExpLog);
 
