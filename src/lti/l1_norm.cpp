@@ -150,6 +150,20 @@ double quad_upper(const Eigen::MatrixXd& W, const Eigen::VectorXd& x) {
   return std::max(0.0, q) + 4.0 * (x.size() + 2) * kEps * scale;
 }
 
+// A bound on ‖R‖₂ for the true residual R = MᵀW̃ + W̃M + Q of a computed solution W̃ of
+// MᵀW + WM = −Q: the computed residual's Frobenius norm (≥ ‖·‖₂) plus its own rounding,
+// (2n + 2)ε(2‖M‖_F‖W̃‖_F + ‖Q‖_F). With it, W − W̃ = ∫₀^∞ e^{Mᵀt} R e^{Mt} dt gives
+// xᵀWx ≤ xᵀW̃x + ‖R‖₂ ∫‖e^{Mt}x‖² dt = xᵀW̃x + ‖R‖₂ xᵀGx (MᵀG + GM = −I), and for the computed G̃
+// the same argument gives xᵀGx ≤ xᵀG̃x + ‖R_G‖₂ xᵀGx, so xᵀGx ≤ xᵀG̃x/(1 − ‖R_G‖₂).
+// The tail bound needs this where W̃ is ~0 (a mode the output does not see): there the solve's
+// rounding (−2e-16 for 0) made xᵀW̃x negative and dropped the tail (found by the l1norm_input
+// fuzz target: an upper bound below the exact norm; regression test in l1_norm_properties_test).
+double gramian_error(const Eigen::MatrixXd& M, const Eigen::MatrixXd& W, const Eigen::MatrixXd& Q) {
+  const Eigen::MatrixXd R = M.transpose() * W + W * M + Q;
+  const double n = static_cast<double>(M.rows());
+  return R.norm() + (2.0 * n + 2.0) * kEps * (2.0 * M.norm() * W.norm() + Q.norm());
+}
+
 // A cubic p(s) = c0 + c1 s + c2 s² + c3 s³ on [0, Δ]: whether it has a root there, min |p| when
 // it has none, and ∫₀^Δ |p| exactly (piecewise antiderivative between its roots).
 struct CubicOnInterval {
@@ -236,12 +250,39 @@ struct Problem {
   Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> structural_zero;
   Eigen::MatrixXd P;                   // AᵀP + PA = −I (certified)
   Eigen::VectorXd gamma;               // γ_i = ‖c_i‖_{P⁻¹} = √(c_i P⁻¹ c_iᵀ)
-  std::vector<Eigen::MatrixXd> Wbeta;  // weighted tail Gramians per output
+  std::vector<Eigen::MatrixXd> Wbeta;  // weighted tail Gramians per output (computed: W̃_β)
   double beta = 0.0;
   Ladder ladder;
+  // The solve error of each W̃_β in the tail's quadratic form (see gramian_error): xᵀW_βx ≤
+  // xᵀW̃_βx + Wbeta_residual[i] · xᵀG x, and xᵀG x ≤ xᵀG̃x · G_factor, where
+  // (A + βI)ᵀG + G(A + βI) = −I; G_factor = 1/(1 − ‖R_G‖₂), or +∞ if ‖R_G‖₂ ≥ 1 (no tail).
+  std::vector<double> Wbeta_residual;
+  Eigen::MatrixXd Gbeta;
+  double G_factor = 0.0;
 
   double p_norm(const Eigen::VectorXd& y) const { return std::sqrt(std::max(0.0, y.dot(P * y))); }
 };
+
+// An upper bound on xᵀW_βx for the tail bound ∫_T^∞|h_i| ≤ √(xᵀW_βx/(2β)), x = x(T).
+// The computed form q = xᵀW̃_βx carries the solve's error in W̃_β. Where q is well above its
+// own rounding sensitivity s = |x|ᵀ|W̃_β||x| (q ≥ s/2: no cancellation among the terms, the
+// output sees the state), q + 4(n+2)ε s (quad_upper) is used. Where it is not (q < s/2: a
+// direction the output (almost) does not see, where W̃_β's rounding, −2e-16 for an exact 0,
+// dominates), the residual bound of gramian_error is added: xᵀW_βx ≤ q + ‖R‖₂ xᵀG x, rigorous
+// whatever the conditioning. (It is not used everywhere because for strongly non-normal A its
+// ‖R‖₂ xᵀGx is many orders above the error actually made: nonnormal_6 of the reference set would
+// not converge. The first branch is therefore an engineering bound, not a proof, for A far from
+// normal.) The same test guards the interval Cauchy–Schwarz bound of refine(), where the
+// rigorous Hermite bound then stands alone. Found by the l1norm_input fuzz target.
+bool form_without_cancellation(const Eigen::MatrixXd& W, const Eigen::VectorXd& x) {
+  return x.dot(W * x) >= 0.5 * x.cwiseAbs().dot(W.cwiseAbs() * x.cwiseAbs());
+}
+double tail_form_upper(const Problem& pb, std::size_t i, const Eigen::VectorXd& x) {
+  const Eigen::MatrixXd& W = pb.Wbeta[i];
+  const double upper = quad_upper(W, x);
+  if (form_without_cancellation(W, x)) return upper;
+  return upper + pb.Wbeta_residual[i] * quad_upper(pb.Gbeta, x) * pb.G_factor;
+}
 
 struct Budget {
   double tol;
@@ -287,8 +328,12 @@ Interval refine(Problem& pb, Eigen::Index i, const Eigen::VectorXd& xa, int leve
   r.upper = cubic.integral_abs + int_rem;
   r.lower = std::max(abs_int, cubic.integral_abs - int_rem);
   if (r.upper - r.lower > budget) {  // try the Cauchy–Schwarz bound (needs the Gramians)
+    // Only where the form has no cancellation (see tail_form_upper): elsewhere the Gramian's
+    // rounding could make it an underestimate, and the Hermite bound stands alone.
     const Eigen::MatrixXd& W = pb.ladder.gramians(level)[static_cast<std::size_t>(i)];
-    r.upper = std::min(r.upper, std::sqrt(dt * quad_upper(W, xa)));
+    if (form_without_cancellation(W, xa)) {
+      r.upper = std::min(r.upper, std::sqrt(dt * quad_upper(W, xa)));
+    }
   }
   r.lower = std::min(r.upper, r.lower);
   r.uncertified = r.upper > r.lower ? 1 : 0;  // equal: h ≡ 0 here (structural zero)
@@ -393,7 +438,7 @@ PassResult run_pass(Problem& pb, const Eigen::MatrixXd& B, const Eigen::MatrixXd
     double worst_tail = 0.0;
     for (Eigen::Index i = 0; i < p; ++i) {
       for (Eigen::Index j = 0; j < m; ++j) {
-        tails(i, j) = std::sqrt(quad_upper(pb.Wbeta[static_cast<std::size_t>(i)], X.col(j)) /
+        tails(i, j) = std::sqrt(tail_form_upper(pb, static_cast<std::size_t>(i), X.col(j)) /
                                 (2.0 * pb.beta));
       }
       worst_tail = std::max(worst_tail, tails.row(i).sum());
@@ -517,11 +562,23 @@ L1NormResult l1_norm_scaled(const StateSpace& sys, const L1NormOptions& options)
              Eigen::VectorXd(p),
              {},
              0.5 * (-abscissa),
-             Ladder(A, C, 0.5 / anorm)};
+             Ladder(A, C, 0.5 / anorm),
+             {},
+             Eigen::MatrixXd(),
+             0.0};
   const Eigen::MatrixXd PinvCt = llt.solve(C.transpose());
+  const Eigen::MatrixXd M_beta = A + pb.beta * Eigen::MatrixXd::Identity(n, n);
   for (Eigen::Index i = 0; i < p; ++i) {
     pb.gamma(i) = std::sqrt(std::max(0.0, C.row(i).dot(PinvCt.col(i))));
-    pb.Wbeta.push_back(solver.solve(C.row(i).transpose() * C.row(i), pb.beta));
+    const Eigen::MatrixXd Qi = C.row(i).transpose() * C.row(i);
+    pb.Wbeta.push_back(solver.solve(Qi, pb.beta));
+    pb.Wbeta_residual.push_back(gramian_error(M_beta, pb.Wbeta.back(), Qi));
+  }
+  {
+    const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
+    pb.Gbeta = solver.solve(I, pb.beta);
+    const double rG = gramian_error(M_beta, pb.Gbeta, I);
+    pb.G_factor = rG < 1.0 ? 1.0 / (1.0 - rG) : std::numeric_limits<double>::infinity();
   }
 
   {

@@ -75,6 +75,27 @@ void expect_error(const StateSpace& sys, const L1NormOptions& opt, const std::st
 }
 
 // ---------------------------------------------------------------------------------------------
+// Fuzz regression (l1norm_input): a slow mode the output does not see. ẋ1 = −5.2 x1 + u,
+// ẋ2 = −x1 − 0.2 x2 + u, y = 2 x1 + 0.5 u, so h(t) = 2 e^{−5.2t} and ‖H‖_L1 = 0.5 + 2/5.2 exactly.
+// The computed tail Gramian had −2e-16 where the exact one has 0 (the unobserved x2, which stays
+// large long after x1 has decayed), so xᵀW̃x < 0 and the tail (1.3e-9) was dropped: the
+// "certified" upper bound 0.8846153833 lay below the exact value 0.8846153846 and below its own
+// lower bound. The enclosure must contain the exact value.
+TEST(L1NormProperties, AnUnobservedSlowModeDoesNotDropTheTail) {
+  Eigen::MatrixXd A(2, 2), B(2, 1), C(1, 2), D(1, 1);
+  A << -5.2, 0.0, -1.0, -0.2;
+  B << 1.0, 1.0;
+  C << 2.0, 0.0;
+  D << 0.5;
+  const L1NormResult r = l1_norm(StateSpace(A, B, C, D));
+  const double exact = 0.5 + 2.0 / 5.2;
+  EXPECT_TRUE(r.converged);
+  EXPECT_LE(r.lower, exact * (1.0 + 1e-15));  // the exact integrals round by a few ε
+  EXPECT_GE(r.upper, exact);
+  EXPECT_LE(r.lower, r.upper);
+}
+
+// ---------------------------------------------------------------------------------------------
 // Invariances.
 
 // ‖kH‖ = |k| ‖H‖ (impulse response scales by k). Compared as the same value |k|‖H‖.
