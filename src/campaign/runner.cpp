@@ -491,7 +491,9 @@ nlohmann::json run_campaign(const design::Design& d, const CampaignSpec& c,
     }
     fs::resize_file(path, good_bytes);  // drop a torn last line
   } else {
-    std::ofstream(path, std::ios::binary) << nlohmann::json{{"header", header}}.dump() << "\n";
+    // The header line is written atomically (temporary file, then rename): a kill at any point
+    // leaves either no log or one with a complete header, which --resume continues.
+    report::write_file_atomically(path, nlohmann::json{{"header", header}}.dump() + "\n");
   }
   std::ofstream out(path, std::ios::binary | std::ios::app);
   if (!out) throw Error("output", "cannot append to " + path);
