@@ -66,10 +66,11 @@ const std::array<PressureNode, kLastNode - kFirstNode + 1>& pressure_nodes() {
       const long double h = k * static_cast<long double>(kNodeSpacing_m);
       const long double T = static_cast<long double>(kSeaLevelTemperature_K) -
                             static_cast<long double>(kLapseRate_K_m) * h;
-      const long double p = kSeaLevelPressure_Pa *
-                            std::pow(T / static_cast<long double>(kSeaLevelTemperature_K),
-                                     static_cast<long double>(kPressureExponent));
-      t[static_cast<std::size_t>(k - kFirstNode)] = {static_cast<double>(T), static_cast<double>(p)};
+      const long double p =
+          kSeaLevelPressure_Pa * std::pow(T / static_cast<long double>(kSeaLevelTemperature_K),
+                                          static_cast<long double>(kPressureExponent));
+      t[static_cast<std::size_t>(k - kFirstNode)] = {static_cast<double>(T),
+                                                     static_cast<double>(p)};
     }
     return t;
   }();
@@ -79,11 +80,13 @@ const std::array<PressureNode, kLastNode - kFirstNode + 1>& pressure_nodes() {
 double pressure_Pa(double altitude_m) {
   const double k = round_to_integer(altitude_m * (1.0 / kNodeSpacing_m));
   const double dh = altitude_m - k * kNodeSpacing_m;  // exact
-  const PressureNode& node = pressure_nodes()[static_cast<std::size_t>(static_cast<int>(k) - kFirstNode)];
+  const PressureNode& node =
+      pressure_nodes()[static_cast<std::size_t>(static_cast<int>(k) - kFirstNode)];
   const double x = kLapseRate_K_m * dh / node.temperature_K;
   const double tail =
-      x * (kSeries[0] +
-           x * (kSeries[1] + x * (kSeries[2] + x * (kSeries[3] + x * (kSeries[4] + x * kSeries[5])))));
+      x *
+      (kSeries[0] +
+       x * (kSeries[1] + x * (kSeries[2] + x * (kSeries[3] + x * (kSeries[4] + x * kSeries[5])))));
   return node.pressure_Pa + node.pressure_Pa * tail;  // p(h_k) (1 + tail); x = 0 gives p(h_k)
 }
 

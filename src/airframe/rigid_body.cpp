@@ -200,8 +200,8 @@ StateVector rigid_body_derivative(const StateVector& x, const MassProperties& ma
   const double Jw_x = J(0, 0) * p + J(0, 1) * q + J(0, 2) * r;  // J_cg ω
   const double Jw_y = J(1, 0) * p + J(1, 1) * q + J(1, 2) * r;
   const double Jw_z = J(2, 0) * p + J(2, 1) * q + J(2, 2) * r;
-  const Cross dr_F(dx, dy, dz, Fx, Fy, Fz);             // Δr × F
-  const Cross w_Jw(p, q, r, Jw_x, Jw_y, Jw_z);          // ω × (J_cg ω)
+  const Cross dr_F(dx, dy, dz, Fx, Fy, Fz);     // Δr × F
+  const Cross w_Jw(p, q, r, Jw_x, Jw_y, Jw_z);  // ω × (J_cg ω)
   const double hx = fm.moment_O_Nm.x() - dr_F.x - w_Jw.x;
   const double hy = fm.moment_O_Nm.y() - dr_F.y - w_Jw.y;
   const double hz = fm.moment_O_Nm.z() - dr_F.z - w_Jw.z;
@@ -211,10 +211,10 @@ StateVector rigid_body_derivative(const StateVector& x, const MassProperties& ma
 
   // (i): v̇ = F/m + g_b − ω×v − ω×(ω×Δr) + Δr×ω̇, with g_b = R_NBᵀ [0, 0, g] = g × (third row of
   // R_NB), as gravity_body().
-  const Cross w_v(p, q, r, u, v, w);                        // ω × v
-  const Cross w_dr(p, q, r, dx, dy, dz);                    // ω × Δr
-  const Cross w_w_dr(p, q, r, w_dr.x, w_dr.y, w_dr.z);      // ω × (ω × Δr)
-  const Cross dr_wdot(dx, dy, dz, p_dot, q_dot, r_dot);     // Δr × ω̇
+  const Cross w_v(p, q, r, u, v, w);                     // ω × v
+  const Cross w_dr(p, q, r, dx, dy, dz);                 // ω × Δr
+  const Cross w_w_dr(p, q, r, w_dr.x, w_dr.y, w_dr.z);   // ω × (ω × Δr)
+  const Cross dr_wdot(dx, dy, dz, p_dot, q_dot, r_dot);  // Δr × ω̇
 
   // Euler kinematics (3-2-1); singular at cos θ = 0 (the result is then ±Inf/NaN, not a throw).
   const double q_s_r_c = q * sf + r * cf;

@@ -318,7 +318,7 @@ nlohmann::json summarise(const std::string& runs_jsonl, const design::Design& d,
   const std::vector<control::ControllerKind> kinds = campaign_controllers(d, c);
   struct PerController {
     std::map<std::string, long> status;
-    std::vector<std::string> order;  // metric paths in first-seen order
+    std::vector<std::string> order;               // metric paths in first-seen order
     std::map<std::string, std::uint32_t> series;  // path → series index of the statistics
   };
   std::map<std::string, PerController> per;
@@ -359,8 +359,9 @@ nlohmann::json summarise(const std::string& runs_jsonl, const design::Design& d,
       for (const Requirement& q : c.requirements) {
         if (!applies(q, control::controller_kind(ctl))) continue;
         ReqAcc& acc =
-            reqs.try_emplace({q.id, ctl}, ReqAcc{0, 0, WorstRuns(static_cast<std::size_t>(
-                                                          std::max(0, c.worst_runs)))})
+            reqs.try_emplace(
+                    {q.id, ctl},
+                    ReqAcc{0, 0, WorstRuns(static_cast<std::size_t>(std::max(0, c.worst_runs)))})
                 .first->second;
         ++acc.runs;
         const bool ok = r.contains("requirements") && r.at("requirements").value(q.id, false);
@@ -417,7 +418,8 @@ nlohmann::json summarise(const std::string& runs_jsonl, const design::Design& d,
       if (found != reqs.end()) {
         for (const auto& [b, run] : found->second.worst.list()) {
           worst.push_back(
-              {{"run", run}, {"value", std::isinf(b) ? nlohmann::json() : number(q.at_most ? b : -b)}});
+              {{"run", run},
+               {"value", std::isinf(b) ? nlohmann::json() : number(q.at_most ? b : -b)}});
         }
       }
       requirements.push_back({{"id", q.id},
@@ -595,8 +597,8 @@ nlohmann::json merge_campaigns(const std::vector<std::string>& dirs, const std::
       if (!has) return;
       index = run.at("run").get<long>();
       if (index <= previous) {
-        throw design::InputError(path, "", "runs are not in increasing order at run " +
-                                               std::to_string(index));
+        throw design::InputError(
+            path, "", "runs are not in increasing order at run " + std::to_string(index));
       }
     }
   };

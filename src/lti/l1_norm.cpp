@@ -438,8 +438,8 @@ PassResult run_pass(Problem& pb, const Eigen::MatrixXd& B, const Eigen::MatrixXd
     double worst_tail = 0.0;
     for (Eigen::Index i = 0; i < p; ++i) {
       for (Eigen::Index j = 0; j < m; ++j) {
-        tails(i, j) = std::sqrt(tail_form_upper(pb, static_cast<std::size_t>(i), X.col(j)) /
-                                (2.0 * pb.beta));
+        tails(i, j) =
+            std::sqrt(tail_form_upper(pb, static_cast<std::size_t>(i), X.col(j)) / (2.0 * pb.beta));
       }
       worst_tail = std::max(worst_tail, tails.row(i).sum());
     }

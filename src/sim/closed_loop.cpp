@@ -54,7 +54,11 @@ Vec3 attitude_of(const airframe::StateVector& x) {
 }
 
 Simulator::Simulator(const ClosedLoopSetup& setup, const SimConfig& c)
-    : plant_mass_(setup.mass), setup_(setup), config_(c), controller_(setup.rate), main_(setup.outer) {
+    : plant_mass_(setup.mass),
+      setup_(setup),
+      config_(c),
+      controller_(setup.rate),
+      main_(setup.outer) {
   if (setup.model == nullptr) throw Error("sim", "the closed loop needs an airframe model");
   if (!(c.plant_dt_s > 0.0) || !(c.controller_dt_s > 0.0) || !(c.duration_s > 0.0)) {
     throw Error("sim", "simulation steps and duration must be > 0");
@@ -127,10 +131,10 @@ void Simulator::plant_derivative(double t, const Vec& z, const Vec& cmd, Vec& dz
     dz.head<12>() = airframe::plant_derivative(*setup_.model, plant_mass_, x, controls(z, cmd));
   }
   for (int k = 0; k < nc_; ++k) {
-    dz(12 + k) = config_.ideal_actuators
-                     ? 0.0
-                     : setup_.actuators.channels[static_cast<std::size_t>(k)].rate(z(12 + k),
-                                                                                  cmd(k));
+    dz(12 + k) =
+        config_.ideal_actuators
+            ? 0.0
+            : setup_.actuators.channels[static_cast<std::size_t>(k)].rate(z(12 + k), cmd(k));
   }
 }
 
@@ -220,8 +224,7 @@ void Simulator::outer_sample(double t, Flight& f, bool measured) const {
 void Simulator::sample(double t) {
   const double T = config_.controller_dt_s;
   outer_sample(t, main_, true);
-  const control::RateInput truth =
-      rate_input(main_.z, main_.cmd, main_.omega_cmd, &sample_forces_);
+  const control::RateInput truth = rate_input(main_.z, main_.cmd, main_.omega_cmd, &sample_forces_);
   // With lagged actuators the forces depend on the plant state only, so the next step's first
   // stage (the same state) can reuse them; ideal actuators take the new command instead.
   sample_forces_valid_ = !config_.ideal_actuators && !continuous();

@@ -6,13 +6,13 @@
 // than that (a wrong constant, a wrong exponent) is a real discrepancy.
 #include "l1andi/airframe/atmosphere.hpp"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "l1andi/core/error.hpp"
 #include "l1andi/core/types.hpp"
@@ -98,8 +98,8 @@ TEST(IsaTroposphere, PressureEqualsTheClosedFormInLongDoubleToTwoUlp) {
     const long double exact = 101325.0L * std::pow((T0 - L * h) / T0, n);
     const double got = isa_troposphere(h).pressure_Pa;
     const double ulp = std::nextafter(static_cast<double>(exact), 1e9) - static_cast<double>(exact);
-    worst_ulp = std::max(worst_ulp,
-                         static_cast<double>(std::fabs(static_cast<long double>(got) - exact) / ulp));
+    worst_ulp = std::max(
+        worst_ulp, static_cast<double>(std::fabs(static_cast<long double>(got) - exact) / ulp));
   }
   EXPECT_LE(worst_ulp, 2.0);
 }

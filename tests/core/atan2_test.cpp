@@ -23,7 +23,8 @@ double ulp(double y) {
 double bound_ratio(double y, double x) {
   const long double exact = std::atan2(static_cast<long double>(y), static_cast<long double>(x));
   const long double err = std::fabs(static_cast<long double>(table_atan2(y, x)) - exact);
-  return static_cast<double>(err / (3.5L * ulp(static_cast<double>(exact)) + std::ldexp(1.0L, -59)));
+  return static_cast<double>(err /
+                             (3.5L * ulp(static_cast<double>(exact)) + std::ldexp(1.0L, -59)));
 }
 
 TEST(TableAtan2, WithinTheDerivedBoundAtAMillionRandomPoints) {
@@ -42,8 +43,8 @@ TEST(TableAtan2, WithinTheDerivedBoundAtAMillionRandomPoints) {
 TEST(TableAtan2, WithinTheBoundAtTheNodesTheCellEdgesAndTinyRatios) {
   for (int k = -512; k <= 512; ++k) {
     const double t = k / 64.0;
-    for (double y : {t, std::nextafter(t, 9.0), std::nextafter(t, -9.0), t + 1.0 / 128.0,
-                     t - 1.0 / 128.0}) {
+    for (double y :
+         {t, std::nextafter(t, 9.0), std::nextafter(t, -9.0), t + 1.0 / 128.0, t - 1.0 / 128.0}) {
       EXPECT_LE(bound_ratio(y, 1.0), 1.0) << "y = " << y;
       EXPECT_LE(bound_ratio(3.0 * y, 3.0), 1.0) << "y = " << 3.0 * y;
     }
@@ -57,8 +58,14 @@ TEST(TableAtan2, WithinTheBoundAtTheNodesTheCellEdgesAndTinyRatios) {
 TEST(TableAtan2, OutsideTheConeAndForNonFiniteArgumentsLibmDecides) {
   const double inf = std::numeric_limits<double>::infinity();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (auto [y, x] : {std::pair{1.0, -1.0}, {1.0, 0.0}, {-0.0, -0.0}, {9.0, 1.0}, {-8.5, 1.0},
-                      {1.0, inf}, {inf, 1.0}, {-inf, -inf}}) {
+  for (auto [y, x] : {std::pair{1.0, -1.0},
+                      {1.0, 0.0},
+                      {-0.0, -0.0},
+                      {9.0, 1.0},
+                      {-8.5, 1.0},
+                      {1.0, inf},
+                      {inf, 1.0},
+                      {-inf, -inf}}) {
     EXPECT_EQ(table_atan2(y, x), std::atan2(y, x)) << y << ", " << x;
   }
   EXPECT_TRUE(std::isnan(table_atan2(nan, 1.0)));

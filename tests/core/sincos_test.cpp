@@ -42,7 +42,8 @@ TEST(SinCos, WithinTheDerivedBoundAtAMillionRandomAngles) {
     for (double x : {wide(rng), attitude(rng)}) {
       const SinCos sc = sincos(x);
       const long double xl = x;
-      worst = std::max({worst, bound_ratio(sc.sin, std::sin(xl)), bound_ratio(sc.cos, std::cos(xl))});
+      worst =
+          std::max({worst, bound_ratio(sc.sin, std::sin(xl)), bound_ratio(sc.cos, std::cos(xl))});
     }
   }
   EXPECT_LE(worst, 1.0);
@@ -51,12 +52,13 @@ TEST(SinCos, WithinTheDerivedBoundAtAMillionRandomAngles) {
 TEST(SinCos, WithinTheBoundAtTheNodesTheCellEdgesAndTinyAngles) {
   for (int k = -512; k <= 512; ++k) {
     const double a = k / 64.0;
-    for (double x : {a, std::nextafter(a, 9.0), std::nextafter(a, -9.0), a + 1.0 / 128.0,
-                     a - 1.0 / 128.0}) {
+    for (double x :
+         {a, std::nextafter(a, 9.0), std::nextafter(a, -9.0), a + 1.0 / 128.0, a - 1.0 / 128.0}) {
       if (std::fabs(x) <= kSinCosTableRange_rad) expect_accurate(x);
     }
   }
-  for (double x : {0.0, -0.0, 1e-300, -1e-300, 5e-324, 1e-8, -1e-8, 1.0 / 256.0}) expect_accurate(x);
+  for (double x : {0.0, -0.0, 1e-300, -1e-300, 5e-324, 1e-8, -1e-8, 1.0 / 256.0})
+    expect_accurate(x);
   // Signed zero: sin(−0) = −0, as libm.
   EXPECT_TRUE(std::signbit(sincos(-0.0).sin));
   EXPECT_EQ(sincos(0.0).cos, 1.0);

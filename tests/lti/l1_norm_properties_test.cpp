@@ -5,14 +5,14 @@
 // overlap, and their best estimates can differ by at most the sum of the two widths; with the
 // default target 1e-9 relative that is ≤ 2e-9 relative, the tolerance used for comparisons
 // between two solver results.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <random>
 #include <string>
-
-#include <Eigen/Dense>
-#include <gtest/gtest.h>
 
 #include "l1andi/core/error.hpp"
 #include "l1andi/lti/l1_norm.hpp"

@@ -37,7 +37,8 @@ inline constexpr int kAtanEntries = 512;      // k = 0 … 512 (atan is odd: −
 const double* atan_table();
 }  // namespace detail
 
-/// atan2(y, x) in rad (named so that it never hides std::atan2 by accident), see the top of this file for the method and the accuracy.
+/// atan2(y, x) in rad, see the top of this file for the method and the accuracy (named so that
+/// it never hides std::atan2 by accident).
 inline double table_atan2(double y, double x) {
   if (!(x > 0.0 && std::fabs(y) <= kAtan2TableRange * x)) return std::atan2(y, x);
   if (y == 0.0) return y;  // atan2(±0, x > 0) = ±0

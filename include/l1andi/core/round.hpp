@@ -6,10 +6,10 @@
 namespace l1andi {
 
 /// x rounded to the nearest integer, ties to even, for |x| ≤ 2⁵¹ (equal to std::nearbyint in
-/// the default rounding mode there, except that −0.5 < x < 0 gives +0, not −0). Adding 1.5·2⁵² pushes the fraction bits out of the
-/// significand (the sum is rounded to an integer, ties to even), and subtracting it again is
-/// exact. Needs IEEE arithmetic without reassociation: the project never builds with
-/// -ffast-math (core/round_test checks the equality, ties included).
+/// the default rounding mode there, except that −0.5 < x < 0 gives +0, not −0). Adding 1.5·2⁵²
+/// pushes the fraction bits out of the significand (the sum is rounded to an integer, ties to
+/// even), and subtracting it again is exact. Needs IEEE arithmetic without reassociation: the
+/// project never builds with -ffast-math (core/round_test checks the equality, ties included).
 inline double round_to_integer(double x) {
   constexpr double kShift = 0x1.8p52;
   return (x + kShift) - kShift;

@@ -8,7 +8,8 @@
 //   - 64 x and the rounding are exact, and so is δ (for k ≠ 0, a/2 ≤ |x| ≤ 2a by |δ| ≤ 1/128,
 //     so the subtraction is exact by Sterbenz's lemma; for k = 0, δ = x);
 //   - sin δ = δ − δ³/3! + δ⁵/5! − δ⁷/7!  and  cos δ − 1 = −δ²/2! + δ⁴/4! − δ⁶/6!, whose first
-//     omitted terms are below δ⁹/9! ≤ 2⁻⁶³·2⁻¹⁸ and δ⁸/8! ≤ 2⁻⁵⁶·2⁻¹⁵ (|δ| ≤ 2⁻⁷): far below an ulp;
+//     omitted terms are below δ⁹/9! ≤ 2⁻⁶³·2⁻¹⁸ and δ⁸/8! ≤ 2⁻⁵⁶·2⁻¹⁵ (|δ| ≤ 2⁻⁷): far below an
+//     ulp;
 //   - sin x = S + (S (cos δ − 1) + C sin δ), cos x = C + (C (cos δ − 1) − S sin δ), with the
 //     table's S = sin a, C = cos a from libm (glibc: within an ulp, almost always correctly
 //     rounded, so within 0.5 ulp(S) here). The bracket is at most 0.008 in magnitude, so its
@@ -38,7 +39,7 @@ struct SinCos {
 inline constexpr double kSinCosTableRange_rad = 8.0;
 
 namespace detail {
-inline constexpr int kSinCosStepsPerRad = 64;  // table step 1/64 rad
+inline constexpr int kSinCosStepsPerRad = 64;   // table step 1/64 rad
 inline constexpr int kSinCosHalfEntries = 512;  // k ∈ [−512, 512]: |a| ≤ 8 rad
 struct SinCosEntry {
   double s, c;
