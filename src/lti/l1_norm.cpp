@@ -142,12 +142,20 @@ class Ladder {
   std::vector<Level> levels_;
 };
 
-// Quadratic form xᵀWx with an allowance for its rounding: computed with |x|ᵀ|W||x| as scale, so
-// that structural zeros stay exactly zero.
+// A quadratic form xᵀWx as computed, with its rounding scale |x|ᵀ|W||x|.
+struct QuadForm {
+  double value, scale;
+  Eigen::Index n;
+  /// xᵀWx with an allowance for its rounding (structural zeros stay exactly zero).
+  double upper() const { return std::max(0.0, value) + 4.0 * (n + 2) * kEps * scale; }
+  /// No cancellation among the terms (xᵀWx ≥ ½|x|ᵀ|W||x|): see tail_form_upper.
+  bool without_cancellation() const { return value >= 0.5 * scale; }
+};
+QuadForm quad_form(const Eigen::MatrixXd& W, const Eigen::VectorXd& x) {
+  return {x.dot(W * x), x.cwiseAbs().dot(W.cwiseAbs() * x.cwiseAbs()), x.size()};
+}
 double quad_upper(const Eigen::MatrixXd& W, const Eigen::VectorXd& x) {
-  const double q = x.dot(W * x);
-  const double scale = x.cwiseAbs().dot(W.cwiseAbs() * x.cwiseAbs());
-  return std::max(0.0, q) + 4.0 * (x.size() + 2) * kEps * scale;
+  return quad_form(W, x).upper();
 }
 
 // A bound on ‖R‖₂ for the true residual R = MᵀW̃ + W̃M + Q of a computed solution W̃ of
@@ -266,7 +274,7 @@ struct Problem {
 // An upper bound on xᵀW_βx for the tail bound ∫_T^∞|h_i| ≤ √(xᵀW_βx/(2β)), x = x(T).
 // The computed form q = xᵀW̃_βx carries the solve's error in W̃_β. Where q is well above its
 // own rounding sensitivity s = |x|ᵀ|W̃_β||x| (q ≥ s/2: no cancellation among the terms, the
-// output sees the state), q + 4(n+2)ε s (quad_upper) is used. Where it is not (q < s/2: a
+// output sees the state), q + 4(n+2)ε s (QuadForm::upper) is used. Where it is not (q < s/2: a
 // direction the output (almost) does not see, where W̃_β's rounding, −2e-16 for an exact 0,
 // dominates), the residual bound of gramian_error is added: xᵀW_βx ≤ q + ‖R‖₂ xᵀG x, rigorous
 // whatever the conditioning. (It is not used everywhere because for strongly non-normal A its
@@ -274,14 +282,10 @@ struct Problem {
 // not converge. The first branch is therefore an engineering bound, not a proof, for A far from
 // normal.) The same test guards the interval Cauchy–Schwarz bound of refine(), where the
 // rigorous Hermite bound then stands alone. Found by the l1norm_input fuzz target.
-bool form_without_cancellation(const Eigen::MatrixXd& W, const Eigen::VectorXd& x) {
-  return x.dot(W * x) >= 0.5 * x.cwiseAbs().dot(W.cwiseAbs() * x.cwiseAbs());
-}
 double tail_form_upper(const Problem& pb, std::size_t i, const Eigen::VectorXd& x) {
-  const Eigen::MatrixXd& W = pb.Wbeta[i];
-  const double upper = quad_upper(W, x);
-  if (form_without_cancellation(W, x)) return upper;
-  return upper + pb.Wbeta_residual[i] * quad_upper(pb.Gbeta, x) * pb.G_factor;
+  const QuadForm f = quad_form(pb.Wbeta[i], x);
+  if (f.without_cancellation()) return f.upper();
+  return f.upper() + pb.Wbeta_residual[i] * quad_upper(pb.Gbeta, x) * pb.G_factor;
 }
 
 struct Budget {
@@ -330,10 +334,8 @@ Interval refine(Problem& pb, Eigen::Index i, const Eigen::VectorXd& xa, int leve
   if (r.upper - r.lower > budget) {  // try the Cauchy–Schwarz bound (needs the Gramians)
     // Only where the form has no cancellation (see tail_form_upper): elsewhere the Gramian's
     // rounding could make it an underestimate, and the Hermite bound stands alone.
-    const Eigen::MatrixXd& W = pb.ladder.gramians(level)[static_cast<std::size_t>(i)];
-    if (form_without_cancellation(W, xa)) {
-      r.upper = std::min(r.upper, std::sqrt(dt * quad_upper(W, xa)));
-    }
+    const QuadForm f = quad_form(pb.ladder.gramians(level)[static_cast<std::size_t>(i)], xa);
+    if (f.without_cancellation()) r.upper = std::min(r.upper, std::sqrt(dt * f.upper()));
   }
   r.lower = std::min(r.upper, r.lower);
   r.uncertified = r.upper > r.lower ? 1 : 0;  // equal: h ≡ 0 here (structural zero)
@@ -567,19 +569,16 @@ L1NormResult l1_norm_scaled(const StateSpace& sys, const L1NormOptions& options)
              Eigen::MatrixXd(),
              0.0};
   const Eigen::MatrixXd PinvCt = llt.solve(C.transpose());
-  const Eigen::MatrixXd M_beta = A + pb.beta * Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd M_beta = A + pb.beta * I;
   for (Eigen::Index i = 0; i < p; ++i) {
     pb.gamma(i) = std::sqrt(std::max(0.0, C.row(i).dot(PinvCt.col(i))));
     const Eigen::MatrixXd Qi = C.row(i).transpose() * C.row(i);
     pb.Wbeta.push_back(solver.solve(Qi, pb.beta));
     pb.Wbeta_residual.push_back(gramian_error(M_beta, pb.Wbeta.back(), Qi));
   }
-  {
-    const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
-    pb.Gbeta = solver.solve(I, pb.beta);
-    const double rG = gramian_error(M_beta, pb.Gbeta, I);
-    pb.G_factor = rG < 1.0 ? 1.0 / (1.0 - rG) : std::numeric_limits<double>::infinity();
-  }
+  pb.Gbeta = solver.solve(I, pb.beta);
+  const double rG = gramian_error(M_beta, pb.Gbeta, I);
+  pb.G_factor = rG < 1.0 ? 1.0 / (1.0 - rG) : std::numeric_limits<double>::infinity();
 
   {
     pb.structural_zero.setConstant(p, m, true);
