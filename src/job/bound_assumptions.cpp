@@ -12,8 +12,8 @@
 namespace l1andi::job {
 namespace {
 
-using detail::kRadToDeg;
 using detail::evidence_number;
+using detail::kRadToDeg;
 
 Vec3 logged(const sim::LogSample& s, LoggedVector which) {
   switch (which) {
@@ -115,8 +115,9 @@ std::vector<AssumptionCheck> bound35_assumptions(const app::ScenarioRun& run,
       "The true parameters lie in the projection boxes Theta is built from (witness lambda = 1, "
       "theta = 0, sigma = the predictor's lumped uncertainty, inside the inner boxes of (18))",
       in && worst_margin >= 0.0,
-      "max |delta + u_surf - u_cmd| = " + evidence_number(dmax) + " rad against the inner sigma box " +
-          evidence_number(inner_sigma) + " rad; lambda = 1 and theta = 0 " + (in ? "inside" : "outside") +
+      "max |delta + u_surf - u_cmd| = " + evidence_number(dmax) +
+          " rad against the inner sigma box " + evidence_number(inner_sigma) +
+          " rad; lambda = 1 and theta = 0 " + (in ? "inside" : "outside") +
           " the inner lambda and theta boxes",
       {{"max_abs_predictor_uncertainty", dmax, "rad"}, {"inner_sigma_box", inner_sigma, "rad"}}));
 
@@ -135,22 +136,25 @@ std::vector<AssumptionCheck> bound35_assumptions(const app::ScenarioRun& run,
   out.push_back(check(
       "35-estimates-in-box", "35", "The estimates stayed inside the projection bounds",
       excess <= 1e-12,
-      "largest excursion outside a box " + evidence_number(excess) + "; max |sigma-hat| " + evidence_number(sigma_max) +
-          " of " + evidence_number(p.sigma_box.upper.maxCoeff()) + " rad" + (at_box ? " (at the box)" : ""),
+      "largest excursion outside a box " + evidence_number(excess) + "; max |sigma-hat| " +
+          evidence_number(sigma_max) + " of " + evidence_number(p.sigma_box.upper.maxCoeff()) +
+          " rad" + (at_box ? " (at the box)" : ""),
       {{"max_box_excursion", excess, "1"}, {"max_abs_sigma_hat", sigma_max, "rad"}}));
 
   const sim::LogSample& s0 = r.log.front();
   const double e0 = s0.signals.prediction_error_inf * kRadToDeg;
-  out.push_back(check(
-      "35-e0", "35", "The predictor starts at the measured state, e(0) = 0 (NOTES 1)", e0 <= 1e-9,
-      "||x-hat(0) - x(0)|| = " + evidence_number(e0) + " deg/s", {{"initial_prediction_error", e0, "deg/s"}}));
+  out.push_back(check("35-e0", "35",
+                      "The predictor starts at the measured state, e(0) = 0 (NOTES 1)", e0 <= 1e-9,
+                      "||x-hat(0) - x(0)|| = " + evidence_number(e0) + " deg/s",
+                      {{"initial_prediction_error", e0, "deg/s"}}));
 
   // d = 0: the d term of Θ_m with the measured rate of σ (witness σ = δ_pred), the step skipped.
   const double d_meas = max_rate_of_change(r, LoggedVector::predictor_disturbance, shift_time_s);
   const std::string shift =
       shift_time_s > 1e29 ? std::string("no CG shift")
       : shift_ramp_s > 0.0
-          ? "CG shift: ramp over " + evidence_number(shift_ramp_s) + " s from " + evidence_number(shift_time_s) + " s"
+          ? "CG shift: ramp over " + evidence_number(shift_ramp_s) + " s from " +
+                evidence_number(shift_time_s) + " s"
           : "CG shift: step change only, at " + evidence_number(shift_time_s) + " s";
   auto widths = [](const control::Box& b) { return (b.upper - b.lower).squaredNorm(); };
   const double Theta0 = widths(p.lambda_box) + widths(p.theta_box) + widths(p.sigma_box);
@@ -163,8 +167,9 @@ std::vector<AssumptionCheck> bound35_assumptions(const app::ScenarioRun& run,
             "Piecewise-constant true parameters (d = 0): steps (the CG shift, command edges) are "
             "allowed; the variation between steps adds at most 10 % to Theta",
             Theta_d <= kDTermFraction * Theta0,
-            shift + "; max |d sigma/dt| = " + evidence_number(d_meas) + " rad/s between steps; d term " +
-                evidence_number(Theta_d) + " vs Theta " + evidence_number(Theta0) + " (" + evidence_number(100.0 * Theta_d / Theta0) +
+            shift + "; max |d sigma/dt| = " + evidence_number(d_meas) +
+                " rad/s between steps; d term " + evidence_number(Theta_d) + " vs Theta " +
+                evidence_number(Theta0) + " (" + evidence_number(100.0 * Theta_d / Theta0) +
                 " %); (35) with this d: " + evidence_number(b_d) + " deg/s",
             {{"max_sigma_rate", d_meas, "rad/s"},
              {"d_term", Theta_d, "1"},
@@ -212,13 +217,14 @@ std::vector<AssumptionCheck> bound42_assumptions(const app::ScenarioRun& run,
     }
     if (linear) break;  // B_p is constant
   }
-  out.push_back(check(
-      "42-condition16-run", "42",
-      linear ? "Condition (16) holds with the controller's G = B_p"
-             : "Condition (16) holds along the run (G = G1 at the logged states every 0.5 s)",
-      worst < 1.0,
-      "worst ||H1|| theta_b = " + evidence_number(worst) + (linear ? "" : " at t = " + evidence_number(worst_t) + " s"),
-      {{"condition_value_upper_along_run", worst, "1"}}));
+  out.push_back(
+      check("42-condition16-run", "42",
+            linear ? "Condition (16) holds with the controller's G = B_p"
+                   : "Condition (16) holds along the run (G = G1 at the logged states every 0.5 s)",
+            worst < 1.0,
+            "worst ||H1|| theta_b = " + evidence_number(worst) +
+                (linear ? "" : " at t = " + evidence_number(worst_t) + " s"),
+            {{"condition_value_upper_along_run", worst, "1"}}));
 
   // Assumption 4 with the design's bounds along the flown trajectory (λ = 1, θ = 0 witness is
   // not enough here: use |δ_i| ≤ θ_b‖x‖∞ + σ_b directly).
@@ -236,8 +242,8 @@ std::vector<AssumptionCheck> bound42_assumptions(const app::ScenarioRun& run,
             "sigma_b along the run (Assumption 4)",
             excess <= 0.0,
             "max |delta| = " + evidence_number(dmax) +
-                " rad; largest excess over theta_b ||x|| + sigma_b (sigma_b = " + evidence_number(ctx.sigma_b) +
-                ") = " + evidence_number(excess) + " rad",
+                " rad; largest excess over theta_b ||x|| + sigma_b (sigma_b = " +
+                evidence_number(ctx.sigma_b) + ") = " + evidence_number(excess) + " rad",
             {{"max_abs_uncertainty", dmax, "rad"}, {"max_excess_over_bound", excess, "rad"}}));
 
   const double d_meas = max_rate_of_change(r, LoggedVector::disturbance, shift_time_s);
@@ -249,8 +255,9 @@ std::vector<AssumptionCheck> bound42_assumptions(const app::ScenarioRun& run,
       "excess adds at most 10 % to Theta_mimo",
       Theta_d <= kDTermFraction * ctx.Theta_mimo,
       "max |d delta/dt| = " + evidence_number(d_meas) +
-          " rad/s outside the step (design d_sigma = " + evidence_number(ctx.d_sigma) + "); extra d term " +
-          evidence_number(Theta_d) + " vs Theta_mimo " + evidence_number(ctx.Theta_mimo),
+          " rad/s outside the step (design d_sigma = " + evidence_number(ctx.d_sigma) +
+          "); extra d term " + evidence_number(Theta_d) + " vs Theta_mimo " +
+          evidence_number(ctx.Theta_mimo),
       {{"max_uncertainty_rate", d_meas, "rad/s"},
        {"extra_d_term", Theta_d, "1"},
        {"Theta_mimo", ctx.Theta_mimo, "1"}}));
@@ -262,7 +269,8 @@ std::vector<AssumptionCheck> bound42_assumptions(const app::ScenarioRun& run,
       "Slowly varying lambda-hat (NOTES 5: u_NDI uses lambda-hat): max |d lambda-hat/dt| <= 0.1 "
       "lambda_min K_D",
       lam_rate <= limit,
-      "max |d lambda-hat/dt| = " + evidence_number(lam_rate) + " 1/s against " + evidence_number(limit) + " 1/s",
+      "max |d lambda-hat/dt| = " + evidence_number(lam_rate) + " 1/s against " +
+          evidence_number(limit) + " 1/s",
       {{"max_lambda_hat_rate", lam_rate, "1/s"}, {"limit", limit, "1/s"}}));
   return out;
 }

@@ -10,8 +10,8 @@ namespace {
 
 using control::ControllerKind;
 namespace th = claim_thresholds;
-using detail::kRadToDeg;
 using detail::evidence_number;
+using detail::kRadToDeg;
 
 struct Runs {
   std::vector<const app::ScenarioRun*> all;
@@ -76,8 +76,9 @@ void judge_ndi_degrades(ClaimJudgement& c, const Runs& runs, const design::Scena
     const double e_l1andi = l1andi->metrics.attitude[0].rms_error_after_event;
     c.measured = {{"ndi_rms_alpha_error_after_event", e_ndi, "deg"},
                   {"l1andi_rms_alpha_error_after_event", e_l1andi, "deg"}};
-    c.threshold = "NDI's RMS alpha error after the shift >= " + evidence_number(th::kAttitudeRatio) +
-                  " x L1-ANDI's (attitude loop)";
+    c.threshold =
+        "NDI's RMS alpha error after the shift >= " + evidence_number(th::kAttitudeRatio) +
+        " x L1-ANDI's (attitude loop)";
     c.threshold_value = th::kAttitudeRatio;
     const bool yes = e_ndi >= th::kAttitudeRatio * e_l1andi;
     c.status = yes ? ClaimStatus::reproduced : ClaimStatus::not_reproduced;
@@ -89,7 +90,8 @@ void judge_ndi_degrades(ClaimJudgement& c, const Runs& runs, const design::Scena
   if (!needs(c, ndi, ControllerKind::ndi, true)) return;
   const double t1 = end_time(ndi->result), t0 = t1 - th::kSteadyWindowS;
   c.threshold = "NDI's mean rate error over the last " + evidence_number(th::kSteadyWindowS) +
-                " s (command held, after the shift) > " + evidence_number(th::kNdiSteadyErrorDegS) + " deg/s";
+                " s (command held, after the shift) > " + evidence_number(th::kNdiSteadyErrorDegS) +
+                " deg/s";
   c.threshold_value = th::kNdiSteadyErrorDegS;
   if (!(t0 >= t_shift) || !rate_command_held(ndi->result, t0, t1)) {
     c.status = ClaimStatus::not_applicable;
@@ -115,7 +117,8 @@ void judge_l1andi_recovers(ClaimJudgement& c, const Runs& runs, const design::Sc
   const app::ScenarioRun* ndi = runs.get(ControllerKind::ndi);
   const app::ScenarioRun* l1andi = runs.get(ControllerKind::l1andi);
   c.threshold = "L1-ANDI's rate error last above " + evidence_number(100 * th::kRecoveryFraction) +
-                " % of NDI's steady error within " + evidence_number(th::kRecoveryTimeS) + " s of the shift";
+                " % of NDI's steady error within " + evidence_number(th::kRecoveryTimeS) +
+                " s of the shift";
   c.threshold_value = th::kRecoveryTimeS;
   if (s.config.loop != sim::LoopKind::rate) {
     c.explanation = "rate-loop claim: in the attitude loop see ndi_degrades";
@@ -143,16 +146,16 @@ void judge_l1andi_recovers(ClaimJudgement& c, const Runs& runs, const design::Sc
                 {"l1andi_max_rate_error_after_recovery_window", after, "deg/s"}};
   const bool yes = rec <= th::kRecoveryTimeS && ndi_steady > 0.0;
   c.status = yes ? ClaimStatus::reproduced : ClaimStatus::not_reproduced;
-  c.explanation = "L1-ANDI is below " + evidence_number(level) + " deg/s (5 % of NDI's " + evidence_number(ndi_steady) +
-                  ") from " + evidence_number(rec) + " s after the shift; max " + evidence_number(after) +
-                  " deg/s afterwards";
+  c.explanation = "L1-ANDI is below " + evidence_number(level) + " deg/s (5 % of NDI's " +
+                  evidence_number(ndi_steady) + ") from " + evidence_number(rec) +
+                  " s after the shift; max " + evidence_number(after) + " deg/s afterwards";
 }
 
 void judge_mrac_oscillates(ClaimJudgement& c, const Runs& runs) {
   const app::ScenarioRun* mrac = runs.get(ControllerKind::mrac);
   const app::ScenarioRun* l1andi = runs.get(ControllerKind::l1andi);
-  c.threshold =
-      "MRAC's surface-rate energy above 5 Hz >= " + evidence_number(th::kRingingRatio) + " x L1-ANDI's";
+  c.threshold = "MRAC's surface-rate energy above 5 Hz >= " + evidence_number(th::kRingingRatio) +
+                " x L1-ANDI's";
   c.threshold_value = th::kRingingRatio;
   if (!needs(c, mrac, ControllerKind::mrac, false) ||
       !needs(c, l1andi, ControllerKind::l1andi, true)) {
@@ -166,8 +169,9 @@ void judge_mrac_oscillates(ClaimJudgement& c, const Runs& runs) {
                 {"mrac_least_damping_frequency", mrac->modes.min_damping_frequency_rad_s, "rad/s"}};
   const bool yes = em >= th::kRingingRatio * el;
   c.status = yes ? ClaimStatus::reproduced : ClaimStatus::not_reproduced;
-  c.explanation = "MRAC rings with " + evidence_number(em) + " against " + evidence_number(el) + " (deg/s)^2 s; its " +
-                  "linearised loop has least damping " + evidence_number(mrac->modes.min_damping) + " at " +
+  c.explanation = "MRAC rings with " + evidence_number(em) + " against " + evidence_number(el) +
+                  " (deg/s)^2 s; its " + "linearised loop has least damping " +
+                  evidence_number(mrac->modes.min_damping) + " at " +
                   evidence_number(mrac->modes.min_damping_frequency_rad_s) + " rad/s" +
                   (mrac->modes.stable ? ""
                                       : " (unstable with the actuators: a limit cycle bounded "
@@ -194,8 +198,8 @@ void judge_no_oscillation(ClaimJudgement& c, const Runs& runs) {
   c.status = yes ? ClaimStatus::reproduced : ClaimStatus::not_reproduced;
   c.explanation = "least damping L1-ANDI " + evidence_number(l1andi->modes.min_damping) + " at " +
                   evidence_number(l1andi->modes.min_damping_frequency_rad_s) + " rad/s, L1 " +
-                  evidence_number(l1->modes.min_damping) + " at " + evidence_number(l1->modes.min_damping_frequency_rad_s) +
-                  " rad/s" +
+                  evidence_number(l1->modes.min_damping) + " at " +
+                  evidence_number(l1->modes.min_damping_frequency_rad_s) + " rad/s" +
                   (yes && std::min(l1andi->modes.min_damping, l1->modes.min_damping) < 0.1
                        ? ": stable, but the fast estimation loop is lightly damped"
                        : "");
@@ -221,13 +225,15 @@ void judge_overshoot(ClaimJudgement& c, const Runs& runs, ControllerKind other, 
   const bool yes = wo - wl >= th::kOvershootMarginPct;
   c.status = yes ? ClaimStatus::reproduced : ClaimStatus::not_reproduced;
   if (yes) {
-    c.explanation = "L1-ANDI overshoots " + evidence_number(wl) + " %, " + name + " " + evidence_number(wo) + " %";
+    c.explanation = "L1-ANDI overshoots " + evidence_number(wl) + " %, " + name + " " +
+                    evidence_number(wo) + " %";
   } else if (other == ControllerKind::l1) {
     c.explanation = "L1-ANDI " + evidence_number(wl) + " % vs L1 " + evidence_number(wo) +
                     " %: for small commands about trim the linear baseline equals the inversion "
                     "to first order, so the two fly alike";
   } else {
-    c.explanation = "L1-ANDI " + evidence_number(wl) + " % vs " + name + " " + evidence_number(wo) + " %";
+    c.explanation =
+        "L1-ANDI " + evidence_number(wl) + " % vs " + name + " " + evidence_number(wo) + " %";
   }
 }
 
@@ -235,7 +241,8 @@ void judge_estimates(ClaimJudgement& c, const Runs& runs, ControllerKind other) 
   const app::ScenarioRun* l1andi = runs.get(ControllerKind::l1andi);
   const app::ScenarioRun* o = runs.get(other);
   const std::string name = control::to_string(other);
-  c.threshold = name + "'s max |sigma-hat| >= " + evidence_number(th::kEstimateRatio) + " x L1-ANDI's";
+  c.threshold =
+      name + "'s max |sigma-hat| >= " + evidence_number(th::kEstimateRatio) + " x L1-ANDI's";
   c.threshold_value = th::kEstimateRatio;
   if (!needs(c, l1andi, ControllerKind::l1andi, true) || !needs(c, o, other, false)) return;
   const double sl = l1andi->metrics.max_abs_sigma_hat, so = o->metrics.max_abs_sigma_hat;
@@ -247,8 +254,8 @@ void judge_estimates(ClaimJudgement& c, const Runs& runs, ControllerKind other) 
   c.measured = {{"l1andi_max_abs_sigma_hat", sl, "rad"}, {name + "_max_abs_sigma_hat", so, "rad"}};
   const bool yes = so >= th::kEstimateRatio * sl;
   c.status = yes ? ClaimStatus::reproduced : ClaimStatus::not_reproduced;
-  c.explanation = "max |sigma-hat| " + name + " " + evidence_number(so) + " rad vs L1-ANDI " + evidence_number(sl) +
-                  " rad (" + evidence_number(so / sl) + "x)" +
+  c.explanation = "max |sigma-hat| " + name + " " + evidence_number(so) + " rad vs L1-ANDI " +
+                  evidence_number(sl) + " rad (" + evidence_number(so / sl) + "x)" +
                   (yes ? "" : ": the linear baseline about trim leaves L1 little more to estimate");
 }
 
