@@ -169,19 +169,15 @@ struct Cross {
   Cross(double ax, double ay, double az, double bx, double by, double bz)
       : x(ay * bz - az * by), y(az * bx - ax * bz), z(ax * by - ay * bx) {}
 };
-}  // namespace
 
 // Scalar code (no Eigen expressions in the inner loop: the derivative is evaluated at every
 // Runge-Kutta stage, four times per plant step, and the small fixed-size expressions cost more
 // in loads and stores than in arithmetic). Each line names the vector it computes.
-StateVector rigid_body_derivative(const StateVector& x, const MassProperties& mass,
-                                  const ForcesMoments& fm, double g) {
+// `Ji` is J_cg⁻¹ of the checked J_cg.
+inline StateVector derivative_about_O(const StateVector& x, double m, const Mat3& J, const Mat3& Ji,
+                                      const Vec3& cg_offset_m, const ForcesMoments& fm, double g) {
   namespace si = state_index;
-  const Mat3& Ji = checked_inverse_inertia(mass);  // J_cg⁻¹
-  const Mat3& J = mass.J_cg;
-
-  const double m = mass.mass_kg;
-  const double dx = mass.cg_offset_m.x(), dy = mass.cg_offset_m.y(), dz = mass.cg_offset_m.z();
+  const double dx = cg_offset_m.x(), dy = cg_offset_m.y(), dz = cg_offset_m.z();
   const double u = x(si::u), v = x(si::v), w = x(si::w);
   const double p = x(si::p), q = x(si::q), r = x(si::r);
   const double Fx = fm.force_N.x(), Fy = fm.force_N.y(), Fz = fm.force_N.z();
@@ -240,6 +236,26 @@ StateVector rigid_body_derivative(const StateVector& x, const MassProperties& ma
   xdot(si::east) = ss * a + cs * b;
   xdot(si::altitude) = st * u - ct * v_rolled_z;
   return xdot;
+}
+
+}  // namespace
+
+StateVector rigid_body_derivative(const StateVector& x, const MassProperties& mass,
+                                  const ForcesMoments& fm, double g) {
+  const Mat3& Ji = checked_inverse_inertia(mass);  // J_cg⁻¹
+  return derivative_about_O(x, mass.mass_kg, mass.J_cg, Ji, mass.cg_offset_m, fm, g);
+}
+
+RigidBody::RigidBody(const MassProperties& mass)
+    : mass_kg_(mass.mass_kg), J_cg_(mass.J_cg), J_cg_inverse_(checked_inverse_inertia(mass)) {}
+
+StateVector RigidBody::derivative(const StateVector& x, const Vec3& cg_offset_m,
+                                  const ForcesMoments& fm, double g) const {
+  if (!(std::isfinite(cg_offset_m.x()) && std::isfinite(cg_offset_m.y()) &&
+        std::isfinite(cg_offset_m.z()))) {
+    throw_bad_offset();
+  }
+  return derivative_about_O(x, mass_kg_, J_cg_, J_cg_inverse_, cg_offset_m, fm, g);
 }
 
 }  // namespace l1andi::airframe

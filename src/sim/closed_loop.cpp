@@ -54,11 +54,7 @@ Vec3 attitude_of(const airframe::StateVector& x) {
 }
 
 Simulator::Simulator(const ClosedLoopSetup& setup, const SimConfig& c)
-    : plant_mass_(setup.mass),
-      setup_(setup),
-      config_(c),
-      controller_(setup.rate),
-      main_(setup.outer) {
+    : setup_(setup), config_(c), controller_(setup.rate), main_(setup.outer) {
   if (setup.model == nullptr) throw Error("sim", "the closed loop needs an airframe model");
   if (!(c.plant_dt_s > 0.0) || !(c.controller_dt_s > 0.0) || !(c.duration_s > 0.0)) {
     throw Error("sim", "simulation steps and duration must be > 0");
@@ -71,6 +67,11 @@ Simulator::Simulator(const ClosedLoopSetup& setup, const SimConfig& c)
   engines_ = setup.model->engines();
   if (nc_ != 3 + engines_)
     throw Error("sim", "the actuator set must have 3 surfaces + the engines");
+  if (nc_ > kMaxChannels) throw Error("sim", "at most 16 actuator channels");
+  for (int k = 0; k < nc_; ++k) {
+    const airframe::ActuatorChannel& ch = setup.actuators.channels[static_cast<std::size_t>(k)];
+    lags_[static_cast<std::size_t>(k)] = Lag{ch.bandwidth_rad_s, ch.min, ch.max, ch.rate_limit};
+  }
   if (c.reference_system && setup.rate.kind != control::ControllerKind::l1andi &&
       setup.rate.kind != control::ControllerKind::l1) {
     throw Error("sim", "the reference system is defined for the filtered controllers (l1andi, l1)");
@@ -98,17 +99,16 @@ Simulator::Simulator(const ClosedLoopSetup& setup, const SimConfig& c)
   if ((noisy_ || delay_samples_ > 0) && c.mode == ControllerMode::continuous) {
     throw Error("sim", "input delay and sensor noise are sampled-mode features");
   }
+  body_.emplace(setup.mass);  // the mass checks, after the configuration's
 }
 
 airframe::Controls Simulator::controls(const Vec& z, const Vec& cmd) const {
+  // The surfaces and throttles: the commands for ideal actuators, else the positions.
+  const double* a = config_.ideal_actuators ? cmd.data() : z.data() + 12;
   airframe::Controls u;
-  if (config_.ideal_actuators) {
-    u.surfaces_rad = cmd.head<3>();
-    u.throttles = cmd.tail(engines_);
-  } else {
-    u.surfaces_rad = z.segment<3>(12);
-    u.throttles = z.tail(engines_);
-  }
+  u.surfaces_rad = Vec3(a[0], a[1], a[2]);
+  u.throttles.resize(engines_);
+  for (int e = 0; e < engines_; ++e) u.throttles[e] = a[3 + e];
   return u;
 }
 
@@ -120,22 +120,41 @@ Vec3 Simulator::cg_at(double t) const {
   return before + s * (config_.cg_after_m - before);
 }
 
-void Simulator::plant_derivative(double t, const Vec& z, const Vec& cmd, Vec& dz,
-                                 const airframe::ForcesMoments* forces) const {
-  plant_mass_.cg_offset_m = cg_at(t);
+void Simulator::actuator_targets(const Vec& cmd, double* target) const {
+  for (int k = 0; k < nc_; ++k) {
+    const Lag& a = lags_[static_cast<std::size_t>(k)];
+    const double c = cmd(k);
+    target[k] = c < a.min ? a.min : (c > a.max ? a.max : c);  // ActuatorChannel::rate's sat_pos
+  }
+}
+
+void Simulator::plant_derivative(double t, const Vec& z, const Vec& cmd, const double* target,
+                                 Vec& dz, const airframe::ForcesMoments* forces) const {
+  // airframe::plant_derivative (ISA air data, the model's forces, the rigid body) with the
+  // body's checks done once, and the ActuatorChannel::rate lag on the precomputed targets.
   const airframe::StateVector x = z.head<12>();
   const double g = setup_.model->gravity_m_s2();
-  if (forces != nullptr) {
-    dz.head<12>() = airframe::rigid_body_derivative(x, plant_mass_, *forces, g);
-  } else {
-    dz.head<12>() = airframe::plant_derivative(*setup_.model, plant_mass_, x, controls(z, cmd));
+  const airframe::ForcesMoments fm =
+      forces != nullptr ? *forces
+                        : setup_.model->forces_moments(x, controls(z, cmd),
+                                                       airframe::isa_troposphere(x(si::altitude)),
+                                                       Eigen::VectorXd(0));
+  dz.head<12>() = body_->derivative(x, cg_at(t), fm, g);
+  if (config_.ideal_actuators) {
+    dz.tail(nc_).setZero();
+    return;
   }
   for (int k = 0; k < nc_; ++k) {
-    dz(12 + k) =
-        config_.ideal_actuators
-            ? 0.0
-            : setup_.actuators.channels[static_cast<std::size_t>(k)].rate(z(12 + k), cmd(k));
+    const Lag& a = lags_[static_cast<std::size_t>(k)];
+    const double r = a.bandwidth_rad_s * (target[k] - z(12 + k));
+    dz(12 + k) = r < -a.rate_limit ? -a.rate_limit : (r > a.rate_limit ? a.rate_limit : r);
   }
+}
+
+void Simulator::plant_derivative(double t, const Vec& z, const Vec& cmd, Vec& dz) const {
+  double target[kMaxChannels];
+  actuator_targets(cmd, target);
+  plant_derivative(t, z, cmd, target, dz);
 }
 
 control::RateInput Simulator::rate_input(const Vec& z, const Vec& cmd, const Vec3& omega_cmd,
@@ -228,7 +247,6 @@ void Simulator::sample(double t) {
   // With lagged actuators the forces depend on the plant state only, so the next step's first
   // stage (the same state) can reuse them; ideal actuators take the new command instead.
   sample_forces_valid_ = !config_.ideal_actuators && !continuous();
-  sample_z_ = main_.z;
   control::RateInput in = truth;
   if (noisy_) {
     const long k = std::lround(t / T);
@@ -268,18 +286,33 @@ void Simulator::sample(double t) {
 namespace {
 // One classical Runge-Kutta step of ż = f(t, z) from t over h, in place; f(t, z, ż) writes the
 // derivative into its last argument (stage buffers on the stack: Vec has a fixed capacity).
+// The vector operations are loops over the entries (the same operations in the same order as
+// the Eigen expressions y = z + (h/2) k, z += h/6 (k1 + 2 k2 + 2 k3 + k4), without the dynamic-size
+// expression overhead; n ≤ 40).
 template <class F>
 void rk4_step(Vec& z, double t, double h, F&& f) {
   const Eigen::Index n = z.size();
   Vec k1(n), k2(n), k3(n), k4(n), y(n);
+  // Distinct buffers (restrict: lets the compiler vectorise without overlap checks).
+  const double* __restrict zp = z.data();
+  double* __restrict yp = y.data();
+  const auto stage_point = [&](double c, const Vec& k) {
+    const double* __restrict kp = k.data();
+    for (Eigen::Index i = 0; i < n; ++i) yp[i] = zp[i] + c * kp[i];
+  };
+  const double half_h = 0.5 * h;
   f(t, z, k1);
-  y = z + 0.5 * h * k1;
-  f(t + 0.5 * h, y, k2);
-  y = z + 0.5 * h * k2;
-  f(t + 0.5 * h, y, k3);
-  y = z + h * k3;
+  stage_point(half_h, k1);
+  f(t + half_h, y, k2);
+  stage_point(half_h, k2);
+  f(t + half_h, y, k3);
+  stage_point(h, k3);
   f(t + h, y, k4);
-  z += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  const double sixth_h = h / 6.0;
+  double* __restrict zw = z.data();
+  const double* __restrict a = k1.data(), * __restrict b = k2.data(), * __restrict c = k3.data(), * __restrict d = k4.data();
+  for (Eigen::Index i = 0; i < n; ++i)
+    zw[i] += sixth_h * (((a[i] + 2.0 * b[i]) + 2.0 * c[i]) + d[i]);
 }
 }  // namespace
 
@@ -311,20 +344,21 @@ void Simulator::advance(double t) {
           controller_.output(rate_input(main_.z, main_.cmd, main_.omega_cmd), controller_state_);
     }
   } else {
-    bool reuse_forces =
-        sample_forces_valid_ && main_.z.size() == sample_z_.size() &&
-        std::equal(main_.z.data(), main_.z.data() + main_.z.size(), sample_z_.data());
-    rk4_step(main_.z, t, h, [&](double ts, const Vec& z, Vec& dz) {
-      plant_derivative(ts, z, main_.cmd, dz, reuse_forces ? &sample_forces_ : nullptr);
-      reuse_forces = false;  // the first stage only
-    });
+    held_command_step(main_, t, sample_forces_valid_ ? &sample_forces_ : nullptr);
   }
   sample_forces_valid_ = false;
-  if (reference_) {
-    Flight& r = reference_->flight;
-    rk4_step(r.z, t, h,
-             [&](double ts, const Vec& z, Vec& dz) { plant_derivative(ts, z, r.cmd, dz); });
-  }
+  if (reference_) held_command_step(reference_->flight, t, nullptr);
+}
+
+void Simulator::held_command_step(Flight& f, double t,
+                                  const airframe::ForcesMoments* first_stage_forces) {
+  double target[kMaxChannels];
+  actuator_targets(f.cmd, target);  // the commands are held over the step
+  const airframe::ForcesMoments* forces = first_stage_forces;
+  rk4_step(f.z, t, config_.plant_dt_s, [&](double ts, const Vec& z, Vec& dz) {
+    plant_derivative(ts, z, f.cmd, target, dz, forces);
+    forces = nullptr;  // the first stage only
+  });
 }
 
 namespace {
@@ -333,7 +367,9 @@ namespace {
 const char* outside_envelope(const Vec& z, double V_trim) {
   // One vectorised sum first: it is finite whenever every entry is (barring overflow beyond
   // 1e308, where the exact test below decides); the exact test runs only if it is not.
-  if (!std::isfinite(z.sum()) && !z.allFinite()) return "non-finite state";
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < z.size(); ++i) sum += z[i];
+  if (!std::isfinite(sum) && !z.allFinite()) return "non-finite state";
   if (z.segment<3>(si::p).cwiseAbs().maxCoeff() > 5.0) return "body rate above 5 rad/s";
   const double V = z.segment<3>(si::u).norm();
   if (V < 0.3 * V_trim || V > 3.0 * V_trim) return "airspeed outside 0.3 ... 3 x trim";
@@ -344,6 +380,12 @@ const char* outside_envelope(const Vec& z, double V_trim) {
   return nullptr;
 }
 }  // namespace
+
+bool Simulator::within_envelope() const {
+  return outside_envelope(main_.z, V_trim_) == nullptr &&
+         !(continuous() && !controller_state_.allFinite()) &&
+         !(reference_ && outside_envelope(reference_->flight.z, V_trim_) != nullptr);
+}
 
 std::string Simulator::divergence() const {
   if (const char* why = outside_envelope(main_.z, V_trim_)) return why;
@@ -404,11 +446,11 @@ SimResult simulate(const ClosedLoopSetup& setup, const SimConfig& c) {
     out.end_time_s = t;
     if (k == steps) break;
     sim.advance(t);
-    if (const std::string why = sim.divergence(); !why.empty()) {
+    if (!sim.within_envelope()) {  // the message is built only then
       out.status = RunStatus::diverged;
       out.end_time_s = t + h;
       std::ostringstream os;
-      os << why << " at t = " << t + h << " s";
+      os << sim.divergence() << " at t = " << t + h << " s";
       out.reason = os.str();
       return out;
     }

@@ -3,6 +3,7 @@
 // written, shared by `simulate` and the linearisation of closed_loop_modes.hpp.
 
 #include <Eigen/Core>
+#include <array>
 #include <deque>
 #include <optional>
 #include <string>
@@ -15,6 +16,8 @@ namespace l1andi::sim::detail {
 /// Plant (12 rigid-body states + actuator positions) and, in continuous mode, the 15 rate
 /// controller states: at most 12 + 8 + 15 entries, kept off the heap.
 using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 40, 1>;
+/// Actuator channels at most (3 surfaces + the engines, as airframe::ChannelVector).
+inline constexpr int kMaxChannels = 16;
 
 /// One flown aircraft: its plant states, the held actuator commands, its attitude loop and the
 /// throttle integral.
@@ -43,11 +46,18 @@ class Simulator {
   void advance(double t);
   /// Why the flown state (or the reference system's) is outside the envelope, or "".
   std::string divergence() const;
+  /// divergence().empty(), without building the message.
+  bool within_envelope() const;
   /// Adds the plant step to the saturation time when a surface sits on a position limit.
   bool surface_on_limit() const;
   LogSample log_sample(double t) const;
 
-  Flight& flight() { return main_; }
+  /// The flown aircraft; a caller may write its state, so this access ends the first-stage force
+  /// reuse of the current sample (see sample_forces_).
+  Flight& flight() {
+    sample_forces_valid_ = false;
+    return main_;
+  }
   const Flight& flight() const { return main_; }
   control::RateController& controller() { return controller_; }
   control::RateState& controller_state() { return controller_state_; }  ///< continuous mode
@@ -55,10 +65,17 @@ class Simulator {
  private:
   airframe::Controls controls(const Vec& z, const Vec& cmd) const;
   Vec3 cg_at(double t) const;
-  /// d/dt of the plant states under the actuator commands `cmd`, written to dz (size of z).
-  /// `forces`: the model's forces and moments at (z, cmd) when already known, else nullptr.
-  void plant_derivative(double t, const Vec& z, const Vec& cmd, Vec& dz,
+  /// The actuator targets: `cmd` saturated to each channel's position limits.
+  void actuator_targets(const Vec& cmd, double* target) const;
+  /// d/dt of the plant states under the actuator commands `cmd`, written to dz (size of z);
+  /// `target` holds actuator_targets(cmd) (a sampled step computes them once for its four
+  /// stages). `forces`: the model's forces and moments at (z, cmd) when already known, else
+  /// nullptr.
+  void plant_derivative(double t, const Vec& z, const Vec& cmd, const double* target, Vec& dz,
                         const airframe::ForcesMoments* forces = nullptr) const;
+  void plant_derivative(double t, const Vec& z, const Vec& cmd, Vec& dz) const;
+  /// One RK4 plant step of f from t with its commands held (sampled mode).
+  void held_command_step(Flight& f, double t, const airframe::ForcesMoments* first_stage_forces);
   /// The controller's input at plant state z with actuator commands cmd (the surface positions
   /// are cmd's for ideal actuators); the model's forces and moments there go to *forces when
   /// given.
@@ -73,10 +90,14 @@ class Simulator {
   /// Measurement noise of channel c at controller sample k (0 without noise).
   double noise(long k, int c, double sd) const;
 
-  /// The plant's mass properties with the CG offset of the last plant_derivative call (scratch,
-  /// so that a derivative does not copy MassProperties).
-  mutable airframe::MassProperties plant_mass_;
   const ClosedLoopSetup& setup_;
+  /// The plant's rigid body (setup.mass, checked once); the CG offset moves with cg_at(t).
+  std::optional<airframe::RigidBody> body_;
+  /// Each actuator channel's lag data, contiguous for the stage loop (setup.actuators).
+  struct Lag {
+    double bandwidth_rad_s, min, max, rate_limit;
+  };
+  std::array<Lag, kMaxChannels> lags_{};
   const SimConfig& config_;
   control::RateController controller_;
   control::RateState controller_state_ = control::RateState::Zero();
@@ -95,9 +116,8 @@ class Simulator {
   /// The forces and moments at the flown state of the last sample, reused by the first
   /// Runge-Kutta stage of the next plant step (the same state and, with lagged actuators, the
   /// same surface positions); valid only from a sample to the step that follows it, and only
-  /// while the flown state is still `sample_z_` (a caller may write it through flight()).
+  /// while nobody could have written the flown state (a caller may, through flight()).
   airframe::ForcesMoments sample_forces_;
-  Vec sample_z_;
   bool sample_forces_valid_ = false;
   std::deque<Vec3> delay_line_;  ///< surface commands waiting for the input delay
   long delay_samples_ = 0;

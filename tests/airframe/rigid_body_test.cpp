@@ -10,19 +10,21 @@
 // general-purpose 6×6 LU factorisation, never the block elimination the implementation uses.
 #include "l1andi/airframe/rigid_body.hpp"
 
-#include <algorithm>
-#include <cmath>
-#include <cstdint>
-#include <limits>
-#include <numbers>
-#include <random>
-#include <string>
+#include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
-#include <gtest/gtest.h>
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <limits>
+#include <numbers>
+#include <random>
+#include <string>
 
 #include "l1andi/core/error.hpp"
 #include "support/testing.hpp"
@@ -117,8 +119,7 @@ Mat6 mass_matrix(const MassProperties& mp) {
 
 // The header's right-hand side [F + m g_b − m ω×v − m ω×(ω×Δr); M_O + Δr×m g_b − ω×(J_O ω) −
 // m Δr×(ω×v)].
-Vec6 header_rhs(const StateVector& x, const MassProperties& mp, const ForcesMoments& fm,
-                double g) {
+Vec6 header_rhs(const StateVector& x, const MassProperties& mp, const ForcesMoments& fm, double g) {
   const double m = mp.mass_kg;
   const Vec3& d = mp.cg_offset_m;
   const Vec3 v = x.segment<3>(si::u), w = x.segment<3>(si::p);
@@ -263,8 +264,7 @@ TEST(RigidBody, OffsetBodyFollowsTheCgFormEquations) {
   const LinearLaw law;
 
   const auto f_O = [&](const StateVector& x) {
-    return rigid_body_derivative(
-        x, mp, law.at_O(x.segment<3>(si::u), x.segment<3>(si::p)), kG);
+    return rigid_body_derivative(x, mp, law.at_O(x.segment<3>(si::u), x.segment<3>(si::p)), kG);
   };
   const auto f_cg = [&](const StateVector& y) {
     const Vec3 w = y.segment<3>(si::p);
@@ -302,8 +302,8 @@ TEST(RigidBody, OffsetBodyFollowsTheCgFormEquations) {
   for (int k = 0; k < kSteps10s; ++k) {
     z = rk4_step(
         [&](const StateVector& s) {
-          return rigid_body_derivative(
-              s, mp0, law.at_O(s.segment<3>(si::u), s.segment<3>(si::p)), kG);
+          return rigid_body_derivative(s, mp0, law.at_O(s.segment<3>(si::u), s.segment<3>(si::p)),
+                                       kG);
         },
         z, kStep_s);
   }
@@ -419,9 +419,9 @@ TEST(RigidBody, InertiaAboutOIsParallelAxisAndMassMatrixIsSpd) {
   EXPECT_EQ((A - A.transpose()).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ(Eigen::LLT<Mat6>(A).info(), Eigen::Success);
   EXPECT_GT(Eigen::SelfAdjointEigenSolver<Mat6>(A).eigenvalues().minCoeff(), 0.0);
-  const Mat3 schur = A.bottomRightCorner<3, 3>() -
-                     A.bottomLeftCorner<3, 3>() * A.topLeftCorner<3, 3>().inverse() *
-                         A.topRightCorner<3, 3>();
+  const Mat3 schur = A.bottomRightCorner<3, 3>() - A.bottomLeftCorner<3, 3>() *
+                                                       A.topLeftCorner<3, 3>().inverse() *
+                                                       A.topRightCorner<3, 3>();
   EXPECT_LE((schur - mp.J_cg).norm(), 1e-13 * J_O.norm());
 }
 
@@ -523,9 +523,9 @@ TEST(RigidBody, BodyToNedIsARotationWithTheThreeTwoOneConvention) {
   EXPECT_LE((body_to_ned(0.0, 0.0, kPi / 2) * Vec3::UnitX() - Vec3::UnitY()).norm(), tol);
   EXPECT_LE((body_to_ned(0.0, 0.0, kPi / 2) * Vec3::UnitY() + Vec3::UnitX()).norm(), tol);
   // Nose up 30°: the nose points north and up (negative down).
-  EXPECT_LE((body_to_ned(0.0, kPi / 6, 0.0) * Vec3::UnitX() - Vec3(std::sqrt(3.0) / 2, 0, -0.5))
-                .norm(),
-            tol);
+  EXPECT_LE(
+      (body_to_ned(0.0, kPi / 6, 0.0) * Vec3::UnitX() - Vec3(std::sqrt(3.0) / 2, 0, -0.5)).norm(),
+      tol);
   // Right wing down 90°: body y points down.
   EXPECT_LE((body_to_ned(kPi / 2, 0.0, 0.0) * Vec3::UnitY() - Vec3::UnitZ()).norm(), tol);
 }
@@ -537,7 +537,7 @@ TEST(RigidBody, NavigationRatesAreVelocityOfOInNed) {
   StateVector x = StateVector::Zero();
   x.segment<3>(si::u) = Vec3(100.0, 0.0, 5.0);
   x.segment<3>(si::p) = Vec3(0.5, -0.4, 0.8);  // ω×Δr ≠ 0
-  x(si::psi) = kPi / 2;                         // heading east, level
+  x(si::psi) = kPi / 2;                        // heading east, level
   StateVector xd = rigid_body_derivative(x, mp, ForcesMoments{}, kG);
   EXPECT_NEAR(xd(si::north), 0.0, 1e-12);
   EXPECT_NEAR(xd(si::east), 100.0, 1e-12);
@@ -555,12 +555,51 @@ TEST(RigidBody, NavigationRatesAreVelocityOfOInNed) {
 // --- names and validation ----------------------------------------------------------------------
 
 TEST(RigidBody, StateNamesCarryUnitsInStateOrder) {
-  const char* expected[12] = {"u_m_s",   "v_m_s",   "w_m_s",     "p_rad_s", "q_rad_s", "r_rad_s",
-                              "phi_rad", "theta_rad", "psi_rad", "north_m", "east_m",  "altitude_m"};
+  const char* expected[12] = {"u_m_s",   "v_m_s",   "w_m_s",   "p_rad_s",
+                              "q_rad_s", "r_rad_s", "phi_rad", "theta_rad",
+                              "psi_rad", "north_m", "east_m",  "altitude_m"};
   for (int i = 0; i < 12; ++i) EXPECT_EQ(std::string(state_name(i)), expected[i]);
   EXPECT_EQ(std::string(state_name(si::altitude)), "altitude_m");
   expect_error_subject([] { (void)state_name(-1); }, "index");
   expect_error_subject([] { (void)state_name(12); }, "index");
+}
+
+// RigidBody (checked once, for the simulator) is the free function bit for bit, at random states,
+// forces and CG offsets (the same arithmetic on the same J_cg⁻¹), and rejects the same inputs by
+// the same names.
+TEST(RigidBody, CheckedOnceBodyEqualsTheFreeFunctionBitForBit) {
+  const MassProperties base = test_mass(kOffset);
+  const RigidBody body(base);
+  std::mt19937 gen(3);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const auto rnd = [&] { return unit(gen); };
+  for (int i = 0; i < 200; ++i) {
+    StateVector x;
+    for (int k = 0; k < 12; ++k) x(k) = rnd();
+    x.segment<3>(si::u) *= 100.0;
+    ForcesMoments fm;
+    fm.force_N = 1e5 * Vec3(rnd(), rnd(), rnd());
+    fm.moment_O_Nm = 1e6 * Vec3(rnd(), rnd(), rnd());
+    MassProperties mp = base;
+    mp.cg_offset_m = Vec3(rnd(), rnd(), rnd());
+    const StateVector want = rigid_body_derivative(x, mp, fm, kG);
+    const StateVector got = body.derivative(x, mp.cg_offset_m, fm, kG);
+    for (int k = 0; k < 12; ++k)
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(got(k)), std::bit_cast<std::uint64_t>(want(k)))
+          << i << ", " << k;
+  }
+  expect_error_subject(
+      [&] {
+        (void)body.derivative(StateVector::Zero(), Vec3(0.0, std::nan(""), 0.0), ForcesMoments{},
+                              kG);
+      },
+      "cg_offset_m");
+  MassProperties mp = base;
+  mp.mass_kg = -1.0;
+  expect_error_subject([mp] { RigidBody b(mp); }, "mass_kg");
+  mp = base;
+  mp.J_cg(0, 1) = 0.0;
+  expect_error_subject([mp] { RigidBody b(mp); }, "J_cg");
 }
 
 TEST(RigidBody, InvalidMassPropertiesAreRejectedByName) {

@@ -61,4 +61,22 @@ Mat3 body_to_ned(double phi, double theta, double psi);
 StateVector rigid_body_derivative(const StateVector& x, const MassProperties& mass,
                                   const ForcesMoments& fm, double g);
 
+/// One body's mass and inertia, checked and factorised once, for a caller that evaluates the
+/// derivative many times while only the CG offset moves (the simulator's plant: no per-call
+/// checks of the mass and J_cg, no memo lookup).
+class RigidBody {
+ public:
+  /// Checks `mass` as rigid_body_derivative() does (same errors, same order).
+  explicit RigidBody(const MassProperties& mass);
+  /// rigid_body_derivative(x, mass with cg_offset_m, fm, g), bit for bit; throws for a
+  /// non-finite offset.
+  StateVector derivative(const StateVector& x, const Vec3& cg_offset_m, const ForcesMoments& fm,
+                         double g) const;
+  double mass_kg() const { return mass_kg_; }
+
+ private:
+  double mass_kg_;
+  Mat3 J_cg_, J_cg_inverse_;
+};
+
 }  // namespace l1andi::airframe
