@@ -91,7 +91,8 @@ target_link_libraries(tune_cli_tests PRIVATE nlohmann_json::nlohmann_json)
 # Monte Carlo campaigns: statistics, the sampler and the runner's determinism contract.
 l1andi_add_test(campaign_tests
   campaign/statistics_test.cpp
-  campaign/campaign_test.cpp)
+  campaign/campaign_test.cpp
+  campaign/ziggurat_test.cpp)
 target_link_libraries(campaign_tests PRIVATE l1andi_campaign)
 
 # The main job: report.json against docs/report.schema.json, a self-contained report.html.

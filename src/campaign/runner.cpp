@@ -135,24 +135,25 @@ nlohmann::json fly_run(const design::Design& d, const CampaignSpec& c, long run)
   line["case"] = drawn;
   CaseSetup cs = apply_case(d, c, k);
   const std::uint64_t seed = c.seed;
-  // Noise channel c (0 … 7) of controller sample k is branch c mod 2 of the Box–Muller pair at
-  // counter 4k + c/2, a pure function of (seed, run, k, c). The lambda keeps the last pair, so
-  // the simulator's channel-by-channel calls compute each pair once.
-  struct PairCache {
+  // Noise channel c (0 … 7) of controller sample k is value c mod 4 of the ziggurat quad at
+  // counter 2k + c/4, a pure function of (seed, run, k, c). The lambda keeps the last quad, so
+  // the simulator's channel-by-channel calls compute each quad once (the rate loop's three rate
+  // channels take one quad per sample).
+  struct QuadCache {
     std::uint32_t index = 0;
     bool valid = false;
-    std::array<double, 2> z{};
+    std::array<double, 4> z{};
   };
-  cs.scenario.config.standard_normal = [seed, run, cache = PairCache{}](long sample,
+  cs.scenario.config.standard_normal = [seed, run, cache = QuadCache{}](long sample,
                                                                         int channel) mutable {
-    const auto index = static_cast<std::uint32_t>(sample * 4 + channel / 2);
+    const auto index = static_cast<std::uint32_t>(sample * 2 + channel / 4);
     if (!cache.valid || cache.index != index) {
-      cache.z = normal_pair_at(seed, static_cast<std::uint64_t>(run),
+      cache.z = normal_quad_at(seed, static_cast<std::uint64_t>(run),
                                static_cast<std::uint32_t>(Purpose::sensor_noise), index);
       cache.index = index;
       cache.valid = true;
     }
-    return cache.z[static_cast<std::size_t>(channel % 2)];
+    return cache.z[static_cast<std::size_t>(channel % 4)];
   };
   const std::vector<control::ControllerKind> kinds = campaign_controllers(d, c);
   nlohmann::json results = nlohmann::json::array();

@@ -10,7 +10,16 @@
 //   normal:  Box–Muller on two uniforms, z = √(−2 ln(1 − u₁)) cos(2π u₂) (1 − u₁ ∈ (0, 1], so the
 //            logarithm is finite); normal_at uses the cosine branch only (one call per normal),
 //   normal pair: both branches, (z₁, z₂) = √(−2 ln(1 − u₁)) (cos 2π u₂, sin 2π u₂), two independent
-//            N(0, 1) from one call (the sensor noise, where draws come in bulk).
+//            N(0, 1) from one call.
+//   normal quad: four N(0, 1) from one call, one 32-bit word each, by the ziggurat method
+//            (Marsaglia & Tsang, "The ziggurat method for generating random variables", J. Stat.
+//            Softw. 5(8), 2000) with 256 layers: the sensor noise, where draws come in bulk and
+//            a resolution of 2⁻²³ of a layer's width (≤ 4.4·10⁻⁷ σ) is far below any sensor's.
+//            About 1 % of words fall outside their layer's inner rectangle; each such draw
+//            continues on blocks of its own counter space (purpose + (1 + j + 4(a − 1))·2¹⁶ for
+//            word j, attempt a), so the four values stay pure functions of (seed, run, purpose,
+//            index). Exact in distribution (the rejection steps are the textbook ones; the layer
+//            table is built once, see random.cpp).
 
 #include <array>
 #include <cstdint>
@@ -28,6 +37,21 @@ double normal_at(std::uint64_t seed, std::uint64_t run, std::uint32_t purpose, s
 /// Two independent N(0, 1) at one counter: [0] is normal_at's value, [1] the sine branch.
 std::array<double, 2> normal_pair_at(std::uint64_t seed, std::uint64_t run, std::uint32_t purpose,
                                      std::uint32_t index);
+
+/// Four independent N(0, 1) at one counter (ziggurat, see the top); `purpose` < 2¹⁶.
+std::array<double, 4> normal_quad_at(std::uint64_t seed, std::uint64_t run, std::uint32_t purpose,
+                                     std::uint32_t index);
+
+namespace detail {
+/// The ziggurat's layers: x[0] = v/f(r) (the base strip's virtual width), x[1] = r, x[k + 1]
+/// with f(x[k + 1]) = f(x[k]) + v/x[k], x[256] = 0; fx[k] = f(x[k]), f(x) = exp(−x²/2); every
+/// layer has the area v (exposed for the tests).
+struct ZigguratTable {
+  double r = 0.0, v = 0.0;
+  double x[257] = {}, fx[257] = {};
+};
+const ZigguratTable& ziggurat_table();
+}  // namespace detail
 
 /// Sequential draws for one (seed, run, purpose): the index advances by one per draw.
 class Stream {
