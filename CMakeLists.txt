@@ -57,6 +57,42 @@ add_compile_definitions(JSON_DIAGNOSTICS=1)
 configure_file(include/l1andi/core/version.hpp.in
                ${CMAKE_CURRENT_BINARY_DIR}/generated/l1andi/core/version.hpp @ONLY)
 
+# Link-time optimisation of the closed loop's hot path (issue 6). The libraries named in
+# l1andi_lto_objects() are compiled to fat LTO objects (GCC's intermediate code and machine code
+# in one object); the program and the simulation/campaign benchmarks link them with -flto, so
+# the plant's stage (atmosphere, forces, rigid body, actuators) and the controller inline across
+# source files; everything else (the tests) links their machine code as before. No -ffast-math
+# and -ffp-contract=off: the same IEEE operations, so the results are bit for bit those of the
+# non-LTO build (checked on every scenario's CSVs and a campaign's runs.jsonl). GCC Release
+# builds only (the sanitizer and fuzz builds are unchanged).
+option(L1ANDI_LTO "Link the program and benchmarks with link-time optimisation (GCC Release)" ON)
+set(L1ANDI_LTO_ACTIVE OFF)
+if(L1ANDI_LTO AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_BUILD_TYPE STREQUAL "Release"
+   AND NOT L1ANDI_SANITIZE AND NOT L1ANDI_FUZZ)
+  set(L1ANDI_LTO_ACTIVE ON)
+  # Archives of LTO objects need the plugin-aware archiver for their symbol index.
+  find_program(L1ANDI_GCC_AR NAMES gcc-ar REQUIRED)
+  find_program(L1ANDI_GCC_RANLIB NAMES gcc-ranlib REQUIRED)
+  set(CMAKE_AR ${L1ANDI_GCC_AR})
+  set(CMAKE_CXX_COMPILER_AR ${L1ANDI_GCC_AR})
+  set(CMAKE_RANLIB ${L1ANDI_GCC_RANLIB})
+  set(CMAKE_CXX_COMPILER_RANLIB ${L1ANDI_GCC_RANLIB})
+endif()
+function(l1andi_lto_objects)
+  if(L1ANDI_LTO_ACTIVE)
+    foreach(t IN LISTS ARGN)
+      target_compile_options(${t} PRIVATE -flto=auto -ffat-lto-objects)
+    endforeach()
+  endif()
+endfunction()
+function(l1andi_lto_link)
+  if(L1ANDI_LTO_ACTIVE)
+    foreach(t IN LISTS ARGN)
+      target_link_options(${t} PRIVATE -flto=auto)
+    endforeach()
+  endif()
+endfunction()
+
 # ---- Libraries ----------------------------------------------------------------------------
 # One static library per module; lower layers never link higher ones (see DESIGN.md).
 add_library(l1andi_core
@@ -189,9 +225,13 @@ target_link_libraries(l1andi_job PUBLIC l1andi_campaign l1andi_app l1andi_report
 # Optimiser versions for the traceability block: NLopt's CMake package, Ipopt's pkg-config.
 target_compile_definitions(l1andi_job PRIVATE L1ANDI_NLOPT_VERSION="${NLopt_VERSION}"
                            L1ANDI_IPOPT_VERSION="${IPOPT_VERSION}")
+set(L1ANDI_LTO_NOTE "")
+if(L1ANDI_LTO_ACTIVE)
+  set(L1ANDI_LTO_NOTE " -flto=auto (hot-path libraries)")
+endif()
 target_compile_definitions(l1andi_job PRIVATE L1ANDI_GIT_COMMIT="${L1ANDI_GIT_HEAD}"
                            L1ANDI_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
-                           L1ANDI_CXX_FLAGS="${CMAKE_CXX_FLAGS_RELEASE} -Wall -Wextra -Wpedantic -ffp-contract=off")
+                           L1ANDI_CXX_FLAGS="${CMAKE_CXX_FLAGS_RELEASE} -Wall -Wextra -Wpedantic -ffp-contract=off${L1ANDI_LTO_NOTE}")
 target_compile_options(l1andi_job PRIVATE -Wno-array-bounds -Wno-restrict -Wno-stringop-overflow)
 
 # The `report` layer: JSON results and atomic output files. Only it writes documents.
@@ -209,6 +249,8 @@ add_executable(l1andi
   src/cli/campaign_command.cpp
   src/cli/run_command.cpp
   src/cli/tune_command.cpp)
+l1andi_lto_objects(l1andi_core l1andi_airframe l1andi_control l1andi_sim l1andi_campaign_spec)
+l1andi_lto_link(l1andi)
 # GCC 12 reports -Warray-bounds/-Wrestrict false positives inside inlined nlohmann_json and
 # libstdc++ string code (GCC bugs 105329, 106199); they are not in our code.
 set(L1ANDI_JSON_WARNING_FIXES -Wno-array-bounds -Wno-restrict -Wno-stringop-overflow)
