@@ -204,7 +204,8 @@ nlohmann::json campaign_header(const design::Design& d, const CampaignSpec& c) {
           {"runs", c.runs},
           {"scenario", c.scenario},
           {"controllers", kinds},
-          {"reference_system", c.reference_system}};
+          {"reference_system", c.reference_system},
+          {"sensor_noise", kSensorNoiseGenerator}};
 }
 
 nlohmann::json dispersion_table(const design::Design& d, const CampaignSpec& c) {

@@ -119,9 +119,9 @@ TEST(Random, BoxMullerPairsAreTwoIndependentStandardNormals) {
   for (const std::vector<double>* v : {&a, &b}) {
     EXPECT_NEAR(mean_of(*v), 0.0, 4.0 / std::sqrt(kN));
     EXPECT_NEAR(sd_of(*v), 1.0, 4.0 / std::sqrt(kN));
-    const double tail = std::count_if(v->begin(), v->end(),
-                                      [](double x) { return std::abs(x) > 2.0; }) /
-                        static_cast<double>(kN);
+    const double tail =
+        std::count_if(v->begin(), v->end(), [](double x) { return std::abs(x) > 2.0; }) /
+        static_cast<double>(kN);
     EXPECT_NEAR(tail, 0.0455003, 4.0 * std::sqrt(0.0455 * 0.9545 / kN));
   }
   double cov = 0.0;
@@ -223,6 +223,20 @@ TEST_F(CampaignRunner, ExistingLogWithoutResumeOrWithAnotherHeaderIsBadInput) {
   EXPECT_THROW(run("a", 1), design::InputError);
   design_.campaign->seed += 1;
   EXPECT_THROW(run("a", 1, 0, 1, true), design::InputError);
+}
+
+// A log written by a program with another sensor-noise generator (session 4's header had no
+// "sensor_noise") is not continued: its runs' noise would differ from the new ones'.
+TEST_F(CampaignRunner, LogOfAnotherNoiseGeneratorIsNotResumed) {
+  run("n", 1);
+  const fs::path log = dir_ / "n" / "runs.jsonl";
+  std::string text = file("n", "runs.jsonl");
+  const std::string field = ",\"sensor_noise\":\"" + std::string(kSensorNoiseGenerator) + "\"";
+  const std::size_t at = text.find(field);
+  ASSERT_NE(at, std::string::npos) << text.substr(0, 300);
+  text.erase(at, field.size());
+  std::ofstream(log, std::ios::binary | std::ios::trunc) << text;
+  EXPECT_THROW(run("n", 1, 0, 1, true), design::InputError);
 }
 
 // A replayed run reproduces its line of runs.jsonl exactly.
