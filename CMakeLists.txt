@@ -257,6 +257,22 @@ set(L1ANDI_JSON_WARNING_FIXES -Wno-array-bounds -Wno-restrict -Wno-stringop-over
 target_compile_options(l1andi_design PRIVATE ${L1ANDI_JSON_WARNING_FIXES})
 target_compile_options(l1andi_report PRIVATE ${L1ANDI_JSON_WARNING_FIXES})
 target_compile_options(l1andi PRIVATE ${L1ANDI_JSON_WARNING_FIXES})
+# MPI launcher of campaigns (`l1andi campaign … --mpi` under mpirun), when MPI is found (Debian:
+# OpenMPI, already pulled in by Ipopt's MUMPS). Not in the sanitizer and fuzz builds. Link-order
+# trap: Debian's sequential MUMPS (under Ipopt) defines a fake MPI_Init, so MPI::MPI_CXX is
+# linked first, before every library that brings Ipopt in.
+option(L1ANDI_MPI "Build the MPI campaign launcher when MPI is found" ON)
+set(L1ANDI_MPI_ACTIVE OFF)
+if(L1ANDI_MPI AND NOT L1ANDI_SANITIZE AND NOT L1ANDI_FUZZ)
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    set(L1ANDI_MPI_ACTIVE ON)
+    target_sources(l1andi PRIVATE src/cli/campaign_mpi.cpp)
+    target_compile_definitions(l1andi PRIVATE L1ANDI_HAVE_MPI=1)
+    target_link_libraries(l1andi PRIVATE MPI::MPI_CXX)
+  endif()
+endif()
+message(STATUS "l1andi: MPI campaign launcher ${L1ANDI_MPI_ACTIVE}")
 target_link_libraries(l1andi PRIVATE l1andi_design l1andi_report l1andi_campaign l1andi_job
                       CLI11::CLI11)
 

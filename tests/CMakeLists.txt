@@ -70,6 +70,11 @@ l1andi_add_test(cli_tests
   cli/run_cli_test.cpp)
 add_dependencies(cli_tests l1andi)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)
+# The MPI launcher, when it is built and mpiexec is there (see L1ANDI_MPI).
+if(L1ANDI_MPI_ACTIVE AND MPIEXEC_EXECUTABLE)
+  target_sources(cli_tests PRIVATE cli/campaign_mpi_test.cpp)
+  target_compile_definitions(cli_tests PRIVATE L1ANDI_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 
 l1andi_add_test(tune_tests
   tune/optimiser_test.cpp

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "campaign_internal.hpp"
 #include "cli_options.hpp"
 #include "exit_codes.hpp"
 #include "l1andi/campaign/campaign.hpp"
@@ -13,16 +14,15 @@
 #include "l1andi/design/json_input.hpp"
 
 namespace l1andi::cli {
-namespace {
 
-design::Design load(const std::string& path, const std::vector<std::string>& sets) {
+design::Design load_campaign_design(const std::string& path, const std::vector<std::string>& sets) {
   design::Design d = design::read_design(path, design::parse_overrides(sets));
   if (!d.campaign)
     throw design::InputError(path, "/campaign", "the design has no campaign section");
   return d;
 }
 
-campaign::CampaignSpec spec_of(const design::Design& d, const CampaignOptionsCli& o) {
+campaign::CampaignSpec campaign_spec_of(const design::Design& d, const CampaignOptionsCli& o) {
   campaign::CampaignSpec c = *d.campaign;
   if (o.runs) {
     check_run_count(*o.runs, o.force);
@@ -41,6 +41,8 @@ campaign::CampaignSpec spec_of(const design::Design& d, const CampaignOptionsCli
   }
   return c;
 }
+
+namespace {
 
 // "K/N", or SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT when no --shard is given.
 void parse_shard(const std::string& text, int& k, int& n) {
@@ -66,10 +68,9 @@ void parse_shard(const std::string& text, int& k, int& n) {
   }
 }
 
-// The exit code of a summary (campaign and merge): kExitVerdictFailed when any requirement of
-// any controller flown has the verdict FAIL (one line on stderr naming them), else kExitOk
-// (PASS and INCONCLUSIVE). Called after summary.json is written and printed.
-int exit_code_of(const nlohmann::json& summary, const char* command) {
+}  // namespace
+
+int summary_exit_code(const nlohmann::json& summary, const char* command) {
   std::string failing;
   for (const nlohmann::json& q : summary.at("requirements")) {
     if (q.at("verdict") != "FAIL") continue;
@@ -82,7 +83,25 @@ int exit_code_of(const nlohmann::json& summary, const char* command) {
   return kExitVerdictFailed;
 }
 
-}  // namespace
+std::function<void(const campaign::Progress&)> terminal_progress(bool& shown, const char* label) {
+  if (isatty(fileno(stderr)) == 0) return {};
+  return [&shown, label](const campaign::Progress& p) {
+    const double rate = p.seconds > 0 ? p.done / p.seconds : 0.0;
+    const double eta = rate > 0 ? (p.total - p.done) / rate : 0.0;
+    std::fprintf(stderr, "\r%s: %ld/%ld runs, %.1f runs/s, ETA %.0f s, failures %ld   ", label,
+                 p.done, p.total, rate, eta, p.failures);
+    std::fflush(stderr);
+    shown = true;
+  };
+}
+
+#ifndef L1ANDI_HAVE_MPI
+int run_campaign_mpi(const CampaignOptionsCli&) {
+  throw design::InputError("--mpi", "",
+                           "this l1andi was built without MPI (no MPI found by CMake); use "
+                           "--shard K/N and l1andi merge");
+}
+#endif
 
 CLI::App* add_campaign_command(CLI::App& app, CampaignOptionsCli& o) {
   CLI::App* cmd = app.add_subcommand(
@@ -99,6 +118,9 @@ CLI::App* add_campaign_command(CLI::App& app, CampaignOptionsCli& o) {
                   "run the K-th of N disjoint slices (runs i with i mod N = K); default from "
                   "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT when set");
   cmd->add_flag("--resume", o.resume, "continue an interrupted campaign in the same folder");
+  cmd->add_flag("--mpi", o.mpi,
+                "under mpirun -n R: rank r flies shard r/R into DIR/mpi/, rank 0 merges them into "
+                "DIR (threads per rank default: the node's cores / its ranks)");
   cmd->add_flag("--force", o.force, "allow --runs above 100000");
   one_value_each(cmd->add_option("--controller", o.controllers,
                                  "controllers to fly (repeatable; default all)"))
@@ -126,43 +148,34 @@ CLI::App* add_merge_command(CLI::App& app, CampaignOptionsCli& o) {
 }
 
 int run_campaign_cli(const CampaignOptionsCli& o) {
-  const design::Design d = load(o.design, o.sets);
-  const campaign::CampaignSpec c = spec_of(d, o);
+  if (o.mpi) return run_campaign_mpi(o);
+  const design::Design d = load_campaign_design(o.design, o.sets);
+  const campaign::CampaignSpec c = campaign_spec_of(d, o);
   campaign::CampaignOptions opt;
   opt.out_dir = o.output_dir;
   opt.threads = o.threads;
   opt.resume = o.resume;
   parse_shard(o.shard, opt.shard_index, opt.shard_count);
-  const bool tty = isatty(fileno(stderr)) != 0;
   bool shown = false;
-  if (tty) {
-    opt.progress = [&shown](const campaign::Progress& p) {
-      const double rate = p.seconds > 0 ? p.done / p.seconds : 0.0;
-      const double eta = rate > 0 ? (p.total - p.done) / rate : 0.0;
-      std::fprintf(stderr, "\rcampaign: %ld/%ld runs, %.1f runs/s, ETA %.0f s, failures %ld   ",
-                   p.done, p.total, rate, eta, p.failures);
-      std::fflush(stderr);
-      shown = true;
-    };
-  }
+  opt.progress = terminal_progress(shown, "campaign");
   const nlohmann::json summary = campaign::run_campaign(d, c, opt);
   if (shown) std::fprintf(stderr, "\n");
   std::cout << summary.dump(2) << "\n";
   std::cout.flush();  // the summary before the verdict line on stderr
-  return exit_code_of(summary, "campaign");
+  return summary_exit_code(summary, "campaign");
 }
 
 int run_merge_cli(const CampaignOptionsCli& o) {
-  const design::Design d = load(o.design, o.sets);
+  const design::Design d = load_campaign_design(o.design, o.sets);
   const nlohmann::json summary =
-      campaign::merge_campaigns(o.merge_dirs, o.output_dir, d, spec_of(d, o));
+      campaign::merge_campaigns(o.merge_dirs, o.output_dir, d, campaign_spec_of(d, o));
   std::cout << summary.dump(2) << "\n";
   std::cout.flush();
-  return exit_code_of(summary, "merge");
+  return summary_exit_code(summary, "merge");
 }
 
 int replay_campaign_run(const std::string& design, const std::vector<std::string>& sets, long run) {
-  const design::Design d = load(design, sets);
+  const design::Design d = load_campaign_design(design, sets);
   if (run < 0 || run >= d.campaign->runs) {
     throw design::InputError(
         design, "/campaign/runs",

@@ -15,6 +15,7 @@ struct CampaignOptionsCli {
   std::optional<unsigned long long> seed;
   int threads = 0;
   bool resume = false;
+  bool mpi = false;    ///< --mpi: one shard per MPI rank, merged by rank 0
   bool force = false;  ///< allow --runs above kMaxRunsWithoutForce
 };
 
