@@ -310,7 +310,10 @@ void rk4_step(Vec& z, double t, double h, F&& f) {
   f(t + h, y, k4);
   const double sixth_h = h / 6.0;
   double* __restrict zw = z.data();
-  const double* __restrict a = k1.data(), * __restrict b = k2.data(), * __restrict c = k3.data(), * __restrict d = k4.data();
+  const double* __restrict a = k1.data();
+  const double* __restrict b = k2.data();
+  const double* __restrict c = k3.data();
+  const double* __restrict d = k4.data();
   for (Eigen::Index i = 0; i < n; ++i)
     zw[i] += sixth_h * (((a[i] + 2.0 * b[i]) + 2.0 * c[i]) + d[i]);
 }
