@@ -103,12 +103,6 @@ const ZigguratTable& ziggurat_table() {
 
 namespace {
 
-// The rare path of word j (≈ 1 % of words): its x fell outside its layer's inner rectangle.
-// Every further block comes from word j's own counter space (attempt a = 1, 2, …); the textbook
-// steps: in the base strip the tail beyond r (Marsaglia 1964: x = −ln u₁ / r, y = −ln u₂,
-// accepted when 2y > x²), in a layer the wedge test y < f(x) with y uniform in the layer's
-// height. After a rejection a new word comes from a fresh block (independent of the rejected
-// test's bits) and starts again with the inner-rectangle test.
 // A ziggurat word: bits 0-7 the layer i, bit 8 the sign, bits 9-31 the uniform U ∈ [0, 1) of the
 // abscissa x = U x[i]; `inside` when x is in the layer's inner rectangle (x < x[i + 1]), where the
 // layer lies wholly under f, so ±x is accepted at once.
@@ -123,6 +117,12 @@ inline Word read_word(std::uint32_t w, const detail::ZigguratTable& t) {
   return {i, x, (w & 0x100u) != 0, x < t.x[i + 1]};
 }
 
+// The rare path of word j (≈ 1 % of words): its x fell outside its layer's inner rectangle.
+// Every further block comes from word j's own counter space (attempt a = 1, 2, …); the textbook
+// steps: in the base strip the tail beyond r (Marsaglia 1964: x = −ln u₁ / r, y = −ln u₂,
+// accepted when 2y > x²), in a layer the wedge test y < f(x) with y uniform in the layer's
+// height. After a rejection a new word comes from a fresh block (independent of the rejected
+// test's bits) and starts again with the inner-rectangle test.
 double ziggurat_slow(std::uint64_t seed, std::uint64_t run, std::uint32_t purpose,
                      std::uint32_t index, int j, std::uint32_t w) {
   const detail::ZigguratTable& t = detail::ziggurat_table();

@@ -7,9 +7,10 @@
 //
 // Failure handling without hangs: every rank reaches the same two collectives whatever happens.
 // After the shards, an all-reduce finds the first failing rank; it alone reports its error (the
-// same message and exit code as without --mpi), every other rank leaves with that exit code.
-// After the merge, rank 0 broadcasts its exit code. MPI_Finalize runs on every path (RAII), and
-// nothing forks after MPI_Init.
+// same message and exit code as without --mpi) and then broadcasts the code, with which every
+// rank leaves. After the merge, rank 0 prints the summary (or its error) and then broadcasts its
+// exit code. Printing before the broadcast matters: mpirun ends the job at the first non-zero
+// exit. MPI_Finalize runs on every path (RAII), and nothing forks after MPI_Init.
 #include <mpi.h>
 #include <unistd.h>
 
@@ -28,6 +29,7 @@
 #include "l1andi/campaign/campaign.hpp"
 #include "l1andi/core/error.hpp"
 #include "l1andi/design/json_input.hpp"
+#include "report_error.hpp"
 
 namespace l1andi::cli {
 namespace {
@@ -59,20 +61,6 @@ class MpiSession {
   int rank_ = 0, size_ = 1, node_size_ = 1;
 };
 
-// The exit code main() gives an exception (see main.cpp's handlers): 2 for bad input or an
-// unwritable output, else 3.
-int exit_code_of_exception(const std::exception_ptr& e) {
-  try {
-    std::rethrow_exception(e);
-  } catch (const design::InputError&) {
-    return kExitBadInput;
-  } catch (const Error& x) {
-    return x.subject() == "output" ? kExitBadInput : kExitInternal;
-  } catch (...) {
-    return kExitInternal;
-  }
-}
-
 std::string shard_dir(const std::string& out, int rank, int size) {
   return (fs::path(out) / "mpi" / ("rank-" + std::to_string(rank) + "-of-" + std::to_string(size)))
       .string();
@@ -92,6 +80,13 @@ int run_campaign_mpi(const CampaignOptionsCli& o) {
   try {
     if (!o.shard.empty()) {
       throw design::InputError("--shard", "", "--mpi makes the shards (one per rank): no --shard");
+    }
+    // As without --mpi, an existing campaign log is continued only with --resume (the merge
+    // would replace it).
+    const fs::path merged_log = fs::path(o.output_dir) / "runs.jsonl";
+    if (!o.resume && fs::exists(merged_log)) {
+      throw design::InputError(merged_log.string(), "",
+                               "a campaign log exists: use --resume, or another -o");
     }
     d = load_campaign_design(o.design, o.sets);
     c = campaign_spec_of(d, o);
@@ -113,15 +108,16 @@ int run_campaign_mpi(const CampaignOptionsCli& o) {
   int mine = failure ? rank : size, first = size;
   MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
   if (first < size) {
-    int code = failure ? exit_code_of_exception(failure) : 0;
+    // The first failing rank reports (as main() would) before any rank exits: mpirun ends the
+    // job at the first non-zero exit, which could cut the report short.
+    int code = rank == first ? report_error(failure) : 0;
+    std::cerr.flush();
     MPI_Bcast(&code, 1, MPI_INT, first, MPI_COMM_WORLD);
-    if (rank == first) std::rethrow_exception(failure);  // main() prints it and exits with code
     return code;
   }
 
   // 2. Rank 0 merges; every rank leaves with its exit code.
   int code = kExitOk;
-  failure = nullptr;
   if (rank == 0) {
     try {
       std::vector<std::string> dirs;
@@ -131,12 +127,11 @@ int run_campaign_mpi(const CampaignOptionsCli& o) {
       std::cout.flush();
       code = summary_exit_code(summary, "campaign");
     } catch (...) {
-      failure = std::current_exception();
-      code = exit_code_of_exception(failure);
+      code = report_error(std::current_exception());
     }
+    std::cerr.flush();
   }
-  MPI_Bcast(&code, 1, MPI_INT, 0, MPI_COMM_WORLD);
-  if (failure) std::rethrow_exception(failure);
+  MPI_Bcast(&code, 1, MPI_INT, 0, MPI_COMM_WORLD);  // after rank 0 has printed everything
   return code;
 }
 

@@ -26,6 +26,7 @@
 #include "l1andi/lti/l1_norm.hpp"
 #include "l1andi/report/json_checks.hpp"
 #include "l1andi/report/json_results.hpp"
+#include "report_error.hpp"
 #include "run_command.hpp"
 #include "simulate_command.hpp"
 #include "tune_command.hpp"
@@ -275,25 +276,8 @@ int main(int argc, char** argv) {
                              : l1andi::design::design_schema_text());
       return kExitOk;
     }
-  } catch (const l1andi::design::InputError& e) {
-    std::cerr << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const l1andi::Error& e) {
-    if (e.subject() == "output") {  // an unwritable -o path: a usage error
-      std::cerr << e.what() << "\n";
-      return kExitBadInput;
-    }
-    std::cerr << "l1andi: internal error: " << e.what() << "\n";
-    return kExitInternal;
-  } catch (const std::bad_alloc&) {
-    std::cerr << "l1andi: internal error: out of memory\n";
-    return kExitInternal;
-  } catch (const std::exception& e) {
-    std::cerr << "l1andi: internal error: " << e.what() << "\n";
-    return kExitInternal;
   } catch (...) {
-    std::cerr << "l1andi: internal error: unknown exception\n";
-    return kExitInternal;
+    return l1andi::cli::report_error(std::current_exception());
   }
   return kExitInternal;
 }

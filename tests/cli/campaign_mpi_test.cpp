@@ -68,15 +68,29 @@ TEST_F(CampaignMpi, TwoRanksGiveTheSummaryOfOneCampaign) {
   EXPECT_EQ(runs_of(dir_ / "mpi" / "runs.jsonl"), runs_of(dir_ / "one" / "runs.jsonl"));
   EXPECT_TRUE(fs::exists(dir_ / "mpi" / "mpi" / "rank-1-of-2" / "runs.jsonl"));
 
-  // Again without --resume: every rank finds its log; one message, exit 2, nothing printed.
+  // Again without --resume: every rank finds the merged log; one message, exit 2, nothing
+  // printed, the log untouched.
+  const std::string merged = slurp(dir_ / "mpi" / "runs.jsonl");
   const RunResult again = run_with(mpiexec(2), "campaign " + quote(kCruise) + kShort +
                                                    " --mpi -o " + quote((dir_ / "mpi").string()));
   EXPECT_EQ(again.exit_code, 2) << again.err;
   EXPECT_EQ(again.out, "");
-  EXPECT_NE(again.err.find("rank-0-of-2/runs.jsonl: a campaign log exists"), std::string::npos)
-      << again.err;
-  EXPECT_EQ(again.err.find("rank-1-of-2/runs.jsonl: a campaign log exists"), std::string::npos)
+  const std::string message = "mpi/runs.jsonl: a campaign log exists";
+  const std::size_t at = again.err.find(message);
+  EXPECT_NE(at, std::string::npos) << again.err;
+  EXPECT_EQ(again.err.find(message, at + 1), std::string::npos)
       << "only the first failing rank reports: " << again.err;
+  EXPECT_EQ(slurp(dir_ / "mpi" / "runs.jsonl"), merged);
+
+  // A shard's log without --resume (the merged log removed): the rank's own message.
+  fs::remove(dir_ / "mpi" / "runs.jsonl");
+  const RunResult shard = run_with(mpiexec(2), "campaign " + quote(kCruise) + kShort +
+                                                   " --mpi -o " + quote((dir_ / "mpi").string()));
+  EXPECT_EQ(shard.exit_code, 2) << shard.err;
+  EXPECT_NE(shard.err.find("rank-0-of-2/runs.jsonl: a campaign log exists"), std::string::npos)
+      << shard.err;
+  EXPECT_EQ(shard.err.find("rank-1-of-2/runs.jsonl: a campaign log exists"), std::string::npos)
+      << "only the first failing rank reports: " << shard.err;
 
   // With --resume the complete shards are continued (nothing to fly) and merged again.
   const RunResult resumed =
