@@ -56,8 +56,7 @@ constexpr double kSymmetryTolerance = 1e-12;
 inline void validate_mass(const MassProperties& mass) {
   if (!(std::isfinite(mass.mass_kg) && mass.mass_kg > 0.0)) throw_bad_mass(mass.mass_kg);
 }
-inline void validate_offset(const MassProperties& mass) {
-  const Vec3& d = mass.cg_offset_m;
+inline void validate_offset(const Vec3& d) {
   if (!(std::isfinite(d.x()) && std::isfinite(d.y()) && std::isfinite(d.z()))) throw_bad_offset();
 }
 void validate_symmetry(const Mat3& J_cg) {
@@ -127,7 +126,7 @@ const Mat3& checked_inverse_inertia(const MassProperties& mass) {
   validate_mass(mass);
   const bool memoised = inertia_is_memoised(mass.J_cg);
   if (!memoised) validate_finite_inertia(mass.J_cg);
-  validate_offset(mass);
+  validate_offset(mass.cg_offset_m);
   if (!memoised) memoise_inertia(mass.J_cg);
   return inertia_memo().J_inv;
 }
@@ -251,10 +250,7 @@ RigidBody::RigidBody(const MassProperties& mass)
 
 StateVector RigidBody::derivative(const StateVector& x, const Vec3& cg_offset_m,
                                   const ForcesMoments& fm, double g) const {
-  if (!(std::isfinite(cg_offset_m.x()) && std::isfinite(cg_offset_m.y()) &&
-        std::isfinite(cg_offset_m.z()))) {
-    throw_bad_offset();
-  }
+  validate_offset(cg_offset_m);
   return derivative_about_O(x, mass_kg_, J_cg_, J_cg_inverse_, cg_offset_m, fm, g);
 }
 

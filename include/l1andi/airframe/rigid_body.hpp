@@ -72,7 +72,6 @@ class RigidBody {
   /// non-finite offset.
   StateVector derivative(const StateVector& x, const Vec3& cg_offset_m, const ForcesMoments& fm,
                          double g) const;
-  double mass_kg() const { return mass_kg_; }
 
  private:
   double mass_kg_;
