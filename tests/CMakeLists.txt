@@ -73,7 +73,8 @@ l1andi_add_test(cli_tests
   cli/simulate_cli_test.cpp
   cli/campaign_cli_test.cpp
   cli/campaign_faults_test.cpp
-  cli/run_cli_test.cpp)
+  cli/run_cli_test.cpp
+  cli/numerical_outcomes_test.cpp)
 add_dependencies(cli_tests l1andi)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)
 # The MPI launcher, when it is built and mpiexec is there (see L1ANDI_MPI).
@@ -118,7 +119,9 @@ target_compile_options(job_tests PRIVATE -Wno-array-bounds -Wno-restrict -Wno-st
 # the CLI on mutated files, escaping and the NaN policy of the report, every output file under
 # SIGKILL at random points; faults of the environment and of usage (stdout that cannot be written,
 # a size limit, output paths that are no regular file or the input, modes, the run folder, system
-# error messages, terminal and report text) and SIGINT/SIGTERM at random points.
+# error messages, terminal and report text) and SIGINT/SIGTERM at random points; every numeric
+# design key at its schema bounds and beyond (extreme_values_test: an outcome or a message, never
+# a crash).
 l1andi_add_test(hardening_tests
   hardening/hostile_input_test.cpp
   hardening/random_property_test.cpp
@@ -126,7 +129,8 @@ l1andi_add_test(hardening_tests
   hardening/report_escaping_test.cpp
   hardening/kill_test.cpp
   hardening/environment_test.cpp
-  hardening/interrupt_test.cpp)
+  hardening/interrupt_test.cpp
+  hardening/extreme_values_test.cpp)
 add_dependencies(hardening_tests l1andi)
 target_link_libraries(hardening_tests PRIVATE l1andi_design l1andi_campaign_log l1andi_report
                       l1andi_app l1andi_job)

@@ -4,6 +4,9 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include "l1andi/airframe/atmosphere.hpp"
 
 namespace l1andi::airframe {
 namespace {
@@ -35,6 +38,11 @@ const Mat3& inverse_inertia(const Mat3& J) {
     bool valid = false;
   };
   thread_local Memo memo;
+  if (!std::isfinite(J.norm())) {
+    // Never factorised (linearise.hpp): a NaN inverse, the non-finite marker.
+    static const Mat3 kNaN = Mat3::Constant(std::numeric_limits<double>::quiet_NaN());
+    return kNaN;
+  }
   if (!(memo.valid && (J.array() == memo.J.array()).all())) {
     memo.valid = false;
     memo.J_inv = Eigen::LLT<Mat3>(J).solve(Mat3::Identity());
@@ -106,9 +114,21 @@ Linearisation linearise(const AirframeModel& model, const MassProperties& mass,
     StateVector xp = op.x, xm = op.x;
     xp(k) += h;
     xm(k) -= h;
-    L.A.col(k) =
-        (plant_derivative(model, mass, xp, op.u) - plant_derivative(model, mass, xm, op.u)) /
-        (2 * h);
+    // At an edge of the atmosphere's altitude band (a trim at −500 m or 11 000 m) the central
+    // difference would leave it: a one-sided difference inside the band instead (O(h) error,
+    // about 1e-6 relative: the altitude column is the density gradient, a weak coupling).
+    const int alt = state_index::altitude;
+    if (k == alt && xm(alt) < kIsaMinAltitude_m) {
+      L.A.col(k) =
+          (plant_derivative(model, mass, xp, op.u) - plant_derivative(model, mass, op.x, op.u)) / h;
+    } else if (k == alt && xp(alt) > kIsaMaxAltitude_m) {
+      L.A.col(k) =
+          (plant_derivative(model, mass, op.x, op.u) - plant_derivative(model, mass, xm, op.u)) / h;
+    } else {
+      L.A.col(k) =
+          (plant_derivative(model, mass, xp, op.u) - plant_derivative(model, mass, xm, op.u)) /
+          (2 * h);
+    }
   }
   for (int k = 0; k < nu; ++k) {
     const double h = step_for(input_value(op.u, k));

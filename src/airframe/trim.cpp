@@ -161,7 +161,8 @@ std::string active_limit(const Vec8& z, const TrimLimits& lim) {
   return v.empty() ? v : v.substr(0, v.find(" by ")) + " (at the bound)";
 }
 
-void classify(TrimResult& r, const TrimLimits& lim, bool hit_iteration_limit) {
+void classify(TrimResult& r, const TrimLimits& lim, bool hit_iteration_limit,
+              bool non_finite_jacobian) {
   r.residual_norm = r.residual.norm();
   std::string limit = violated_limit(r.unknowns, lim);
   if (limit.empty() && r.residual_norm > kTrimInaccurateTolerance)
@@ -169,6 +170,10 @@ void classify(TrimResult& r, const TrimLimits& lim, bool hit_iteration_limit) {
   if (!std::isfinite(r.residual_norm)) {
     r.status = TrimStatus::infeasible;
     r.message = "the iteration diverged (non-finite residual)";
+  } else if (non_finite_jacobian && r.residual_norm > kTrimInaccurateTolerance) {
+    r.status = TrimStatus::infeasible;
+    r.binding_limit = limit;
+    r.message = "the iteration stopped: the Jacobian of the trim equations is not finite";
   } else if (r.residual_norm <= kTrimInaccurateTolerance && !limit.empty()) {
     r.status = TrimStatus::infeasible;
     r.binding_limit = limit;
@@ -203,6 +208,12 @@ SolveOutcome solve_newton(const AirframeModel& model, const TrimRequest& rq, con
     const Mat8 J = trim_jacobian(model, rq, air, z);
     const Mat8 JtJ = J.transpose() * J;
     const Vec8 g = J.transpose() * r;
+    // A non-finite Jacobian (the model evaluated where it overflows) never reaches the
+    // factorisation: the iteration stops, and classify() judges the point reached.
+    if (!(std::isfinite(JtJ.norm()) && g.allFinite())) {
+      out.non_finite_jacobian = true;
+      break;
+    }
     bool accepted = false;
     for (int inner = 0; inner < 30 && !accepted; ++inner) {
       Mat8 M = JtJ;
@@ -251,7 +262,7 @@ TrimResult trim(const AirframeModel& model, const TrimRequest& rq, const TrimLim
   out.closing = rq.closing;
   out.point = trim_point(model, rq, air, out.unknowns);
   out.residual = trim_residual(model, rq, air, out.unknowns);
-  classify(out, lim, s.hit_iteration_limit);
+  classify(out, lim, s.hit_iteration_limit, s.non_finite_jacobian);
   out.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

@@ -11,6 +11,7 @@ struct SolveOutcome {
   Vec8 z = Vec8::Zero();
   int iterations = 0;
   bool hit_iteration_limit = false;
+  bool non_finite_jacobian = false;  ///< stopped before factorising a non-finite Jacobian
 };
 
 /// ∂r/∂z by central differences (see trim.cpp for the step choice).

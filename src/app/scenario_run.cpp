@@ -58,6 +58,7 @@ void mark_linear_instability(ScenarioRun& run) {
   }
   std::ostringstream os;
   os << "the linearised closed loop at trim is unstable";
+  if (!run.modes.finite) os << " (not finite: one controller period from trim blows up)";
   if (worst) {
     os << ": s = " << worst->s.real() << (worst->s.imag() < 0 ? " - " : " + ")
        << std::abs(worst->s.imag()) << "j 1/s (damping " << worst->damping << ", "
@@ -88,6 +89,21 @@ ScenarioRun run_scenario(const design::Design& d, const PreparedDesign& p,
   config.reference_system = config.reference_system && (kind == control::ControllerKind::l1andi ||
                                                         kind == control::ControllerKind::l1);
   config.progress = progress;
+  if (kind == control::ControllerKind::l1 || kind == control::ControllerKind::mrac) {
+    // The linear baselines invert B_p of the airframe linearised at this trim point: when that
+    // model is not finite or B_p is singular (an extreme design or case), the controller
+    // cannot be formed, an outcome of the run (at t = 0), not an internal error.
+    try {
+      setup.rate.validate();
+    } catch (const Error& e) {
+      if (e.subject() != "B_p") throw;
+      run.result.status = sim::RunStatus::diverged;
+      run.result.reason =
+          std::string("the controller cannot be formed: ") + e.what() + " at t = 0 s";
+      run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return run;
+    }
+  }
   run.result = sim::simulate(setup, config);
   if (run.result.log.size() >= 2) {
     run.metrics = sim::compute_metrics(run.result, s.metrics_event_s, s.settling_band);

@@ -189,9 +189,12 @@ CLI::App* add_campaign_command(CLI::App& app, CampaignOptionsCli& o) {
       "writes DIR/runs.jsonl (one line per run) and DIR/summary.json, prints the summary.");
   cmd->add_option("DESIGN", o.design, "design file with a /campaign section")->required();
   cmd->add_option("-o,--output", o.output_dir, "campaign folder")->required();
-  cmd->add_option("--runs", o.runs, "number of cases N (overrides /campaign/runs)");
-  cmd->add_option("--seed", o.seed, "campaign seed (overrides /campaign/seed)");
-  cmd->add_option("--threads", o.threads, "worker threads (default: all cores)");
+  cmd->add_option("--runs", o.runs, "number of cases N (overrides /campaign/runs)")
+      ->transform(whole_number<long>());
+  cmd->add_option("--seed", o.seed, "campaign seed (overrides /campaign/seed)")
+      ->transform(whole_number<unsigned long long>());
+  cmd->add_option("--threads", o.threads, "worker threads (default: all cores)")
+      ->transform(whole_number<int>());
   cmd->add_option("--shard", o.shard,
                   "K/N: fly slice K of N disjoint slices, the runs i with i mod N = K, K counted "
                   "from 0 (0 <= K < N); or 'slurm': K and N from this task of a SLURM job array "
@@ -225,9 +228,11 @@ CLI::App* add_merge_command(CLI::App& app, CampaignOptionsCli& o) {
                 "merge what there is: missing or incomplete shards and corrupt lines are left "
                 "out (named on stderr); the summary says \"partial\": true, and its verdicts "
                 "are over the runs merged (FAIL: exit 1, else 0)");
-  cmd->add_option("--runs", o.runs, "optional cross-check: the shards' number of runs");
+  cmd->add_option("--runs", o.runs, "optional cross-check: the shards' number of runs")
+      ->transform(whole_number<long>());
   cmd->add_flag("--force", o.force, "accepted for compatibility (the runs come from the shards)");
-  cmd->add_option("--seed", o.seed, "optional cross-check: the shards' seed");
+  cmd->add_option("--seed", o.seed, "optional cross-check: the shards' seed")
+      ->transform(whole_number<unsigned long long>());
   one_value_each(cmd->add_option("--controller", o.controllers,
                                  "optional cross-check: the shards' controllers"))
       ->check(CLI::IsMember({"l1andi", "ndi", "andi", "l1", "mrac", "all"}));

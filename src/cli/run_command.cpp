@@ -24,10 +24,12 @@ CLI::App* add_run_command(CLI::App& app, RunOptions& o) {
       "report.html (default folder reports/<design name>/). Prints the verdict JSON.");
   cmd->add_option("DESIGN", o.design, "design file (default designs/rcam_cruise.json)");
   cmd->add_option("-o,--output", o.output_dir, "report folder (default reports/<design name>)");
-  cmd->add_option("--runs", o.runs, "campaign runs (default: the design's /campaign/runs)");
+  cmd->add_option("--runs", o.runs, "campaign runs (default: the design's /campaign/runs)")
+      ->transform(whole_number<long>());
   cmd->add_flag("--skip-tune", o.skip_tune, "fly the design's own gains; no tuning");
   cmd->add_flag("--force", o.force, "allow --runs above 100000");
-  cmd->add_option("--threads", o.threads, "campaign threads (default: all cores)");
+  cmd->add_option("--threads", o.threads, "campaign threads (default: all cores)")
+      ->transform(whole_number<int>());
   one_value_each(cmd->add_option("--set", o.sets,
                                  "override any design value: /json/pointer=VALUE; repeatable"));
   return cmd;

@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "campaign_internal.hpp"
+#include "cli_options.hpp"
 #include "l1andi/app/scenario_run.hpp"
 #include "l1andi/campaign/campaign.hpp"
 #include "l1andi/core/error.hpp"
@@ -114,7 +115,8 @@ CLI::App* add_simulate_command(CLI::App& app, SimulateOptions& o) {
   cmd->add_option("--campaign-run", o.campaign_run,
                   "replay run K (0-based) of the design's /campaign exactly: prints its runs.jsonl "
                   "line; with --controller only that controller's result, with -o its time "
-                  "histories as DIR/campaign_run_K_<controller>.csv");
+                  "histories as DIR/campaign_run_K_<controller>.csv")
+      ->transform(whole_number<long>());
   return cmd;
 }
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "cli_options.hpp"
 #include "l1andi/app/tuning_closed_loop.hpp"
 #include "l1andi/core/error.hpp"
 #include "l1andi/core/output_file.hpp"
@@ -52,9 +53,11 @@ CLI::App* add_tune_command(CLI::App& app, TuneOptions& o) {
                   "bound (default), sim (rate-error integral over /tuning/sim_scenarios) or "
                   "mixed (overrides /tuning/objective)")
       ->check(CLI::IsMember({"bound", "sim", "mixed"}));
-  cmd->add_option("--seed", o.seed, "seed of the global stage (overrides /tuning/seed)");
+  cmd->add_option("--seed", o.seed, "seed of the global stage (overrides /tuning/seed)")
+      ->transform(whole_number<unsigned long>());
   cmd->add_option("--max-evaluations", o.max_evaluations,
-                  "evaluation budget (overrides /tuning/max_evaluations)");
+                  "evaluation budget (overrides /tuning/max_evaluations)")
+      ->transform(whole_number<int>());
   cmd->add_option("--history", o.history,
                   "write every evaluation (gains, objective, constraints) to this JSON file");
   cmd->add_option(

@@ -2,6 +2,7 @@
 
 #include <Eigen/SVD>
 #include <cmath>
+#include <limits>
 
 #include "l1andi/core/error.hpp"
 
@@ -47,13 +48,22 @@ Eigen::Vector3d OuterLoop::update(const OuterLoopInput& in, double dt) {
   const Eigen::Matrix3d S1 = outer_S1(a, b, phi, in.theta_rad);
   s.det_S1 = -(std::cos(a) + std::sin(a) * std::cos(phi) * std::tan(in.theta_rad) +
                std::sin(phi) * std::tan(b) * std::tan(in.theta_rad));
+  const Eigen::Vector3d rhs = s.x2_dot_des - in.f2;
+  if (!(std::isfinite(S1.norm()) && rhs.allFinite())) {
+    // A non-finite input never reaches the SVD (as control::guarded_solve): the command is NaN,
+    // the marker the simulator ends as `diverged`; the integral is left as it was.
+    s.guarded = true;
+    s.saturated = false;
+    s.omega_cmd = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    return s.omega_cmd;
+  }
   // Dynamic-size SVD: GCC 12 reports a false -Wmaybe-uninitialized on the fixed-size one.
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(S1),
                                         Eigen::ComputeThinU | Eigen::ComputeThinV);
   const Eigen::Vector3d sv = svd.singularValues();
   s.guarded = !(sv(2) > 1e-3 * sv(0));
   if (s.guarded) svd.setThreshold(1e-3);
-  Eigen::Vector3d cmd = svd.solve(s.x2_dot_des - in.f2);
+  Eigen::Vector3d cmd = svd.solve(rhs);
   const Eigen::Vector3d limited = cmd.cwiseMax(-p_.rate_limit_rad_s).cwiseMin(p_.rate_limit_rad_s);
   s.saturated = (limited - cmd).cwiseAbs().maxCoeff() > 0.0;
   s.omega_cmd = limited;

@@ -27,8 +27,15 @@ Eigen::Matrix3d lyapunov_diagonal(const Eigen::Vector3d& omega, const Eigen::Mat
 // directions (σ₂σ₃/σ₁² ≲ 5e-8). Otherwise the closed-form inverse solves it (the conditioning is
 // then bounded, so no pivoting is needed); a guarded M is solved by a truncated SVD, which limits
 // the command rather than producing huge or NaN surfaces.
+// A non-finite M or r (a blown-up estimate, a model evaluated beyond its range) never reaches the
+// factorisation (Eigen's JacobiSVD does not terminate normally on NaN): the solution is then NaN,
+// the non-finite marker the simulator ends as `diverged`. So is a finite M whose norm overflows.
 Eigen::Vector3d guarded_solve(const Eigen::Matrix3d& M, const Eigen::Vector3d& r, bool& guarded) {
   const double f = M.norm();
+  if (!(std::isfinite(f) && r.allFinite())) {
+    guarded = true;
+    return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  }
   guarded = !(std::abs(M.determinant()) > 1e-8 * f * f * f);
   if (!guarded) return M.inverse() * r;
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
@@ -85,7 +92,7 @@ void RateControllerParams::validate() const {
   if (!(std::isfinite(K_D) && K_D > 0.0)) throw Error("K_D", "K_D must be a finite number > 0");
   if (!(std::isfinite(Gamma) && Gamma > 0.0))
     throw Error("Gamma", "Gamma must be a finite number > 0");
-  if ((Q - Q.transpose()).norm() > 1e-12 * Q.norm() ||
+  if (!std::isfinite(Q.norm()) || (Q - Q.transpose()).norm() > 1e-12 * Q.norm() ||
       Eigen::LLT<Eigen::Matrix3d>(Q).info() != Eigen::Success) {
     throw Error("Q", "Q must be symmetric positive definite");
   }
@@ -97,6 +104,11 @@ void RateControllerParams::validate() const {
   require_box(theta_box, Eigen::Vector3d::Zero(), "theta_box");
   require_box(sigma_box, Eigen::Vector3d::Zero(), "sigma_box");
   if (kind == ControllerKind::l1 || kind == ControllerKind::mrac) {
+    // Finite first: the SVD must not see a NaN (see guarded_solve).
+    if (!B_p.allFinite() || !A_p.allFinite() || !u_trim_rad.allFinite() ||
+        !std::isfinite(B_p.norm())) {
+      throw Error("B_p", "the linear baseline's model at trim (A_p, B_p, u_trim) is not finite");
+    }
     const Eigen::Vector3d s = Eigen::JacobiSVD<Eigen::Matrix3d>(B_p).singularValues();
     if (!(s(2) > 1e-10 * s(0)))
       throw Error("B_p", "B_p must be invertible for the linear baseline");

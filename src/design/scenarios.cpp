@@ -1,8 +1,11 @@
 // The `scenarios` section of a design file (schema: #/definitions/scenario) → sim::SimConfig.
 // The schema has already checked types, enums and ranges; here the semantic checks that JSON
 // Schema cannot express, each naming the JSON pointer: channels that belong to the loop, a plant
-// step dividing the controller sample time, a CG shift target when /cg/shift_m is absent.
+// step dividing the controller sample time, a CG shift target when /cg/shift_m is absent, the
+// size of a run (plant steps and logged samples).
+#include <cmath>
 #include <numbers>
+#include <sstream>
 
 #include "l1andi/design/design_file.hpp"
 #include "l1andi/design/json_input.hpp"
@@ -61,6 +64,25 @@ ScenarioSpec read_scenario(const Design& d, const std::string& name, const nlohm
   c.reference_system = j.value("reference_system", false);
   c.log_every = j.value("log_every", 10);
   s.settling_band = j.value("settling_band", 0.1);
+  // The size of a run (sim::kMaxPlantSteps, sim::kMaxLoggedSamples; the schema bounds the
+  // duration and the steps), refused here, before any work.
+  if (!(sim::plant_steps(c) <= static_cast<double>(sim::kMaxPlantSteps))) {
+    std::ostringstream os;
+    os << "a run of " << c.duration_s << " s at a plant step of " << c.plant_dt_s << " s ("
+       << (j.contains("plant_step_s") ? "plant_step_s" : "/controller/rate/sample_time_s")
+       << ") is " << sim::plant_steps(c) << " plant steps, more than the limit of "
+       << sim::kMaxPlantSteps << " per run: shorten the run or lengthen the step";
+    throw InputError(file, ptr + "/duration_s", os.str());
+  }
+  if (sim::logged_samples(c) > sim::kMaxLoggedSamples) {
+    const long steps = std::lround(sim::plant_steps(c));
+    const long needed = steps / sim::kMaxLoggedSamples + 1;  // steps / needed + 1 ≤ the limit
+    std::ostringstream os;
+    os << "logging one sample in " << c.log_every << " of " << steps << " plant steps is "
+       << sim::logged_samples(c) << " samples, more than the limit of " << sim::kMaxLoggedSamples
+       << " per run (about 200 MB in memory): set log_every to at least " << needed;
+    throw InputError(file, ptr + "/log_every", os.str());
+  }
 
   if (j.contains("controllers")) {
     for (const nlohmann::json& k : j.at("controllers")) {

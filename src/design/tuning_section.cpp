@@ -55,6 +55,14 @@ TuningSetup tuning_setup(const Design& d) {
   if (t.contains("Q_diag")) spec.q = ranges3(t, "Q_diag", file);
   if (t.contains("omega_rad_s")) spec.omega_rad_s = ranges3(t, "omega_rad_s", file);
   spec.lambda_min = t.value("lambda_min", std::min(1.0, d.rate_controller.lambda_box.lower(0)));
+  if (!t.contains("lambda_min") && !(spec.lambda_min >= tune::kMinLambdaMin)) {
+    // The schema's limit of /tuning/lambda_min, for its default.
+    throw InputError(file, "/controller/rate/lambda_box/0",
+                     "the tuning's lambda_min defaults to this lower bound, " +
+                         std::to_string(spec.lambda_min) + ", below the smallest " +
+                         std::to_string(tune::kMinLambdaMin) +
+                         " the L1 analysis takes (give /tuning/lambda_min)");
+  }
   spec.condition_margin = t.value("condition_margin", spec.condition_margin);
   spec.filter_bandwidth_fraction =
       t.value("filter_bandwidth_fraction", spec.filter_bandwidth_fraction);

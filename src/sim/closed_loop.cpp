@@ -3,8 +3,11 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <limits>
 #include <optional>
 #include <sstream>
+#include <utility>
 
 #include "l1andi/airframe/linearise.hpp"
 #include "l1andi/core/error.hpp"
@@ -132,17 +135,52 @@ void Simulator::actuator_targets(const Vec& cmd, double* target) const {
   }
 }
 
+namespace {
+// Whether all rigid-body states are finite: one vectorised sum (finite whenever every entry is,
+// barring an overflow beyond 1e308, where the exact test decides).
+bool finite_state(const airframe::StateVector& x) {
+  double sum = 0.0;
+  for (int i = 0; i < 12; ++i) sum += x[i];
+  return std::isfinite(sum) || x.allFinite();
+}
+}  // namespace
+
+bool Simulator::model_state(const airframe::StateVector& x, airframe::AirData& air) const {
+  if (finite_state(x)) return air_data(x(si::altitude), air);
+  if (fault_.empty()) fault_ = "non-finite state within a plant step";
+  return false;
+}
+
+bool Simulator::air_data(double altitude_m, airframe::AirData& air) const {
+  if (altitude_m >= airframe::kIsaMinAltitude_m && altitude_m <= airframe::kIsaMaxAltitude_m) {
+    air = airframe::isa_troposphere(altitude_m);
+    return true;
+  }
+  if (fault_.empty()) {
+    std::ostringstream os;
+    os << std::setprecision(9) << "altitude " << altitude_m << " m left the ISA model's band ["
+       << airframe::kIsaMinAltitude_m << ", " << airframe::kIsaMaxAltitude_m
+       << "] m within a plant step";
+    fault_ = os.str();
+  }
+  return false;
+}
+
 void Simulator::plant_derivative(double t, const Vec& z, const Vec& cmd, const double* target,
                                  Vec& dz, const airframe::ForcesMoments* forces) const {
   // airframe::plant_derivative (ISA air data, the model's forces, the rigid body) with the
   // body's checks done once, and the ActuatorChannel::rate lag on the precomputed targets.
   const airframe::StateVector x = z.head<12>();
   const double g = setup_.model->gravity_m_s2();
+  airframe::AirData air;
+  if (forces == nullptr && !model_state(x, air)) {
+    dz.setConstant(std::numeric_limits<double>::quiet_NaN());  // the stage left the models
+    return;
+  }
   const airframe::ForcesMoments fm =
-      forces != nullptr ? *forces
-                        : setup_.model->forces_moments(x, controls(z, cmd),
-                                                       airframe::isa_troposphere(x(si::altitude)),
-                                                       Eigen::VectorXd(0));
+      forces != nullptr
+          ? *forces
+          : setup_.model->forces_moments(x, controls(z, cmd), air, Eigen::VectorXd(0));
   dz.head<12>() = body_->derivative(x, cg_at(t), fm, g);
   if (config_.ideal_actuators) {
     dz.tail(nc_).setZero();
@@ -165,14 +203,23 @@ control::RateInput Simulator::rate_input(const Vec& z, const Vec& cmd, const Vec
                                          airframe::ForcesMoments* forces) const {
   const airframe::StateVector x = z.head<12>();
   const airframe::Controls u = controls(z, cmd);
-  const airframe::AirData air = airframe::isa_troposphere(x(si::altitude));
+  control::RateInput in;
+  in.omega_rad_s = z.segment<3>(si::p);
+  in.omega_cmd_rad_s = omega_cmd;
+  airframe::AirData air;
+  if (!model_state(x, air)) {
+    // Outside the models: a NaN model, which the controller turns into a NaN command.
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    in.f1.setConstant(nan);
+    in.G1.setConstant(nan);
+    if (forces != nullptr)
+      *forces = airframe::ForcesMoments{Vec3::Constant(nan), Vec3::Constant(nan)};
+    return in;
+  }
   const airframe::ForcesMoments fm = setup_.model->forces_moments(x, u, air, Eigen::VectorXd(0));
   if (forces != nullptr) *forces = fm;
   const airframe::RateDynamics rd =
       airframe::nominal_rate_dynamics(*setup_.model, setup_.nominal, x, u, fm, air);
-  control::RateInput in;
-  in.omega_rad_s = z.segment<3>(si::p);
-  in.omega_cmd_rad_s = omega_cmd;
   in.f1 = rd.f1;
   in.G1 = rd.G1;
   return in;
@@ -194,12 +241,21 @@ Vec3 Simulator::disturbance(double t, const Vec& z, const Vec& cmd,
   airframe::MassProperties m = setup_.mass;
   m.cg_offset_m = cg_at(t);
   const airframe::Controls u = controls(z, cmd);
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  airframe::AirData air;
+  if (!model_state(z.head<12>(), air)) return Vec3::Constant(nan);
+  const airframe::ForcesMoments fm =
+      setup_.model->forces_moments(z.head<12>(), u, air, Eigen::VectorXd(0));
   const Vec3 omega_dot =
-      airframe::plant_derivative(*setup_.model, m, z.head<12>(), u).segment<3>(si::p);
+      airframe::rigid_body_derivative(z.head<12>(), m, fm, setup_.model->gravity_m_s2())
+          .segment<3>(si::p);
   Vec3 f;
   Mat3 G;
   nominal_model(in, f, G);
-  return G.partialPivLu().solve(omega_dot - f) - u.surfaces_rad;
+  const Vec3 rhs = omega_dot - f;
+  // A non-finite model never reaches the factorisation: δ is then NaN (sample() ends the run).
+  if (!(std::isfinite(G.norm()) && rhs.allFinite())) return Vec3::Constant(nan);
+  return G.partialPivLu().solve(rhs) - u.surfaces_rad;
 }
 
 double Simulator::noise(long k, int c, double sd) const {
@@ -222,12 +278,17 @@ void Simulator::outer_sample(double t, Flight& f, bool measured) const {
     in.theta_rad = x(si::theta) + (measured ? noise(k, 6, config_.angle_noise_sd_rad) : 0.0);
     // f2 = (1/(m V_a)) S2 F', F' = F_aero + F_thrust + m g_b of the nominal model (64).
     const airframe::Controls u = controls(f.z, f.cmd);
-    const airframe::AirData air = airframe::isa_troposphere(x(si::altitude));
-    const airframe::ForcesMoments fm = setup_.model->forces_moments(x, u, air, Eigen::VectorXd(0));
-    const double m = setup_.nominal.mass_kg;
-    const Vec3 F = fm.force_N + m * airframe::gravity_body(x(si::phi), x(si::theta),
-                                                           setup_.model->gravity_m_s2());
-    in.f2 = control::outer_S2(in.x2(0), in.x2(1)) * F / (m * x.segment<3>(si::u).norm());
+    airframe::AirData air;
+    if (model_state(x, air)) {
+      const airframe::ForcesMoments fm =
+          setup_.model->forces_moments(x, u, air, Eigen::VectorXd(0));
+      const double m = setup_.nominal.mass_kg;
+      const Vec3 F = fm.force_N + m * airframe::gravity_body(x(si::phi), x(si::theta),
+                                                             setup_.model->gravity_m_s2());
+      in.f2 = control::outer_S2(in.x2(0), in.x2(1)) * F / (m * x.segment<3>(si::u).norm());
+    } else {
+      in.f2.setConstant(std::numeric_limits<double>::quiet_NaN());  // the outer loop's NaN
+    }
     f.omega_cmd = f.outer.update(in, T);
   } else {
     f.omega_cmd = command_at(config_.commands, t);
@@ -262,6 +323,16 @@ void Simulator::sample(double t) {
   } else {
     u = controller_.update(in, T);
   }
+  // A non-finite command or controller state is a numerical blow-up of the loop: the run ends
+  // (`diverged`) before the command reaches the actuators.
+  if (fault_.empty()) {
+    if (!u.allFinite() || !main_.omega_cmd.allFinite()) {
+      fault_ = main_.omega_cmd.allFinite() ? "non-finite surface command from the rate controller"
+                                           : "non-finite rate command from the attitude loop";
+    } else if (!continuous() && !controller_.state().allFinite()) {
+      fault_ = "non-finite rate-controller state";
+    }
+  }
   if (delay_samples_ > 0) {
     // Pure delay: the command of d samples ago (the trim surfaces before the first d samples).
     delay_line_.push_back(u);
@@ -275,6 +346,9 @@ void Simulator::sample(double t) {
   main_.cmd.head<3>() = u;
   if (reference_ || config_.log_disturbance) {
     last_disturbance_ = disturbance(t, main_.z, main_.cmd, truth);
+    if (fault_.empty() && !last_disturbance_.allFinite()) {
+      fault_ = "non-finite lumped disturbance (the controller's model G is singular or not finite)";
+    }
   }
   if (reference_) {
     Flight& r = reference_->flight;
@@ -382,19 +456,21 @@ const char* outside_envelope(const Vec& z, double V_trim) {
   if (V < 0.3 * V_trim || V > 3.0 * V_trim) return "airspeed outside 0.3 ... 3 x trim";
   const double h = z(si::altitude);
   if (h < airframe::kIsaMinAltitude_m || h > airframe::kIsaMaxAltitude_m) {
-    return "altitude outside the ISA troposphere";
+    static_assert(airframe::kIsaMinAltitude_m == -500.0 && airframe::kIsaMaxAltitude_m == 11000.0);
+    return "altitude outside the ISA model's band [-500, 11000] m";
   }
   return nullptr;
 }
 }  // namespace
 
 bool Simulator::within_envelope() const {
-  return outside_envelope(main_.z, V_trim_) == nullptr &&
+  return fault_.empty() && outside_envelope(main_.z, V_trim_) == nullptr &&
          !(continuous() && !controller_state_.allFinite()) &&
          !(reference_ && outside_envelope(reference_->flight.z, V_trim_) != nullptr);
 }
 
 std::string Simulator::divergence() const {
+  if (!fault_.empty()) return fault_;
   if (const char* why = outside_envelope(main_.z, V_trim_)) return why;
   if (continuous() && !controller_state_.allFinite()) return "non-finite controller state";
   if (reference_) {
@@ -440,25 +516,53 @@ SimResult simulate(const ClosedLoopSetup& setup, const SimConfig& c) {
   SimResult out;
   out.reference_system = sim.has_reference();
   out.x2_trim_rad = detail::attitude_of(setup.trim.x);
-  const long steps = std::lround(c.duration_s / c.plant_dt_s);
+  if (!(plant_steps(c) <= static_cast<double>(kMaxPlantSteps)) ||
+      logged_samples(c) > kMaxLoggedSamples) {
+    throw Error("sim", "a run is limited to " + std::to_string(kMaxPlantSteps) +
+                           " plant steps and " + std::to_string(kMaxLoggedSamples) +
+                           " logged samples");
+  }
+  const long log_every = std::max(1, c.log_every);
+  const long steps = std::lround(plant_steps(c));
   const long per_sample = sim.plant_steps_per_sample();
   const double h = c.plant_dt_s;
-  const long log_every = std::max(1, c.log_every);
-  out.log.reserve(static_cast<std::size_t>(steps / log_every + 2));
+  out.log.reserve(static_cast<std::size_t>(logged_samples(c)));
+  OscillationCriteria criteria;
+  criteria.quiet_from_s = events_end_s(c.commands, c.shift_time_s, c.shift_ramp_s);
+  CommandChatter chatter(oscillation_window_start(static_cast<double>(steps) * h, criteria),
+                         criteria);
+  const auto diverged = [&out](const std::string& why, double t) {
+    out.status = RunStatus::diverged;
+    out.end_time_s = t;
+    std::ostringstream os;
+    os << why << " at t = " << t << " s";
+    out.reason = os.str();
+  };
   for (long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * h;
-    if (k % per_sample == 0) sim.sample(t);
-    if (k % log_every == 0) out.log.push_back(sim.log_sample(t));
-    if (c.progress && k % 2000 == 0) c.progress(t);
-    out.end_time_s = t;
-    if (k == steps) break;
-    sim.advance(t);
+    try {
+      if (k % per_sample == 0) {
+        sim.sample(t);
+        // A blow-up found at the sample ends the run before its non-finite values are logged.
+        if (!sim.fault().empty()) {
+          diverged(sim.fault(), t);
+          return out;
+        }
+        if (c.detect_oscillation) chatter.add(t, std::as_const(sim).flight().cmd.head<3>());
+      }
+      if (k % log_every == 0) out.log.push_back(sim.log_sample(t));
+      if (c.progress && k % 2000 == 0) c.progress(t);
+      out.end_time_s = t;
+      if (k == steps) break;
+      sim.advance(t);
+    } catch (const Error& e) {
+      // The models refuse states outside their range (l1andi::Error); the simulator checks
+      // the known ranges first (fault()), this is the backstop: the run's outcome, not a crash.
+      diverged(std::string("the model refused the state (") + e.what() + ")", t);
+      return out;
+    }
     if (!sim.within_envelope()) {  // the message is built only then
-      out.status = RunStatus::diverged;
-      out.end_time_s = t + h;
-      std::ostringstream os;
-      os << sim.divergence() << " at t = " << t + h << " s";
-      out.reason = os.str();
+      diverged(sim.divergence(), t + h);
       return out;
     }
     if (sim.surface_on_limit()) out.saturation_time_s += h;
@@ -466,10 +570,12 @@ SimResult simulate(const ClosedLoopSetup& setup, const SimConfig& c) {
   const bool saturated = out.saturation_time_s > c.saturation_limit_s;
   std::ostringstream os;
   if (saturated) os << "a surface sat on a position limit for " << out.saturation_time_s << " s";
-  OscillationCriteria criteria;
-  criteria.quiet_from_s = events_end_s(c.commands, c.shift_time_s, c.shift_ramp_s);
-  if (const std::optional<Oscillation> o =
-          c.detect_oscillation ? sustained_oscillation(out.log, criteria) : std::nullopt) {
+  std::optional<Oscillation> o;
+  if (c.detect_oscillation) {
+    o = sustained_oscillation(out.log, criteria);
+    if (!o) o = chatter.result();  // at the controller rate, which the log may alias
+  }
+  if (o) {
     out.status = RunStatus::unstable;
     out.reason = describe(*o) + (saturated ? "; " + os.str() : std::string());
   } else if (saturated) {

@@ -3,6 +3,8 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 
 #include "simulator.hpp"
 
@@ -92,16 +94,34 @@ ClosedLoopModes closed_loop_modes(const ClosedLoopSetup& setup, const SimConfig&
   const Eigen::VectorXd z0 = read_state(base, l);
   const int n = l.size();
   Eigen::MatrixXd J(n, n);
+  std::optional<Eigen::VectorXd> f0;  // map(z0), for one-sided differences only
   for (int j = 0; j < n; ++j) {
     const double h = 1e-6 * std::max(1.0, std::abs(z0(j)));
     Eigen::VectorXd zp = z0, zm = z0;
     zp(j) += h;
     zm(j) -= h;
-    J.col(j) = (map(zp) - map(zm)) / (2.0 * h);
+    const Eigen::VectorXd fp = map(zp), fm = map(zm);
+    if (fp.allFinite() && fm.allFinite()) {
+      J.col(j) = (fp - fm) / (2.0 * h);
+      continue;
+    }
+    // One side left the models' range (the altitude at an edge of the atmosphere's band: the
+    // simulator's step is then NaN): a one-sided difference on the other side.
+    if (!f0) f0 = map(z0);
+    J.col(j) = fp.allFinite() ? Eigen::VectorXd((fp - *f0) / h) : Eigen::VectorXd((*f0 - fm) / h);
   }
 
   ClosedLoopModes out;
   out.states = n;
+  if (!std::isfinite(J.norm())) {
+    // One controller period from trim blows up (or leaves the models on both sides): no
+    // eigenvalues (a non-finite matrix never reaches the eigensolver); the loop is unstable.
+    out.finite = false;
+    out.stable = false;
+    out.min_damping = -1.0;
+    out.max_real_part = std::numeric_limits<double>::infinity();
+    return out;
+  }
   out.max_real_part = -std::numeric_limits<double>::infinity();
   const Eigen::VectorXcd mu = Eigen::EigenSolver<Eigen::MatrixXd>(J, false).eigenvalues();
   const double T = c.controller_dt_s;

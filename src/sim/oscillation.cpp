@@ -39,12 +39,51 @@ int mean_crossings(const std::vector<double>& y, std::size_t b, std::size_t e, d
 
 }  // namespace
 
+double oscillation_window_start(double t_end_s, const OscillationCriteria& c) {
+  return std::max({t_end_s - c.window_s, c.quiet_from_s + c.settle_s, 0.0});
+}
+
+void CommandChatter::add(double t_s, const Vec3& command_rad) {
+  const Vec3 u = command_rad * kDeg;
+  const Vec3 step = u - previous_deg_;
+  if (seen_ >= 2 && t_s >= start_s_) {
+    ++samples_;
+    last_t_s_ = t_s;
+    for (int j = 0; j < 3; ++j) {
+      const double a = step(j), b = previous_step_deg_(j);
+      if (a * b < 0.0 && std::min(std::abs(a), std::abs(b)) >= criteria_.chatter_step_deg) {
+        reversals_(j) += 1.0;
+        reversal_steps_deg_(j) += std::abs(a);
+      }
+    }
+  }
+  if (seen_ >= 1) previous_step_deg_ = step;
+  previous_deg_ = u;
+  seen_ = std::min(seen_ + 1, 2);
+}
+
+std::optional<Oscillation> CommandChatter::result() const {
+  // The window runs from its start to the last sample, as sustained_oscillation's.
+  const double length = last_t_s_ - start_s_;
+  if (samples_ < 2 || !(length >= criteria_.min_window_s)) return std::nullopt;
+  static const char* const kNames[] = {"aileron command", "elevator command", "rudder command"};
+  std::optional<Oscillation> worst;
+  double worst_fraction = 0.0;
+  for (int j = 0; j < 3; ++j) {
+    const double fraction = reversals_(j) / static_cast<double>(samples_);
+    if (!(fraction >= criteria_.chatter_fraction) || !(fraction > worst_fraction)) continue;
+    worst_fraction = fraction;
+    worst = Oscillation{kNames[j], 0.5 * reversal_steps_deg_(j) / reversals_(j), "deg",
+                        reversals_(j) / (2.0 * length), length};
+  }
+  return worst;
+}
+
 std::optional<Oscillation> sustained_oscillation(const std::vector<LogSample>& log,
                                                  const OscillationCriteria& c) {
   if (log.size() < 8) return std::nullopt;
   const double t_end = log.back().t_s;
-  const double start = std::max({t_end - c.window_s, c.quiet_from_s + c.settle_s,
-                                 log.front().t_s});
+  const double start = std::max(oscillation_window_start(t_end, c), log.front().t_s);
   const double length = t_end - start;
   if (!(length >= c.min_window_s)) return std::nullopt;
   Window w;

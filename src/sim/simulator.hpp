@@ -44,8 +44,15 @@ class Simulator {
   void sample(double t);
   /// One RK4 plant step from t (and the controller states in continuous mode).
   void advance(double t);
-  /// Why the flown state (or the reference system's) is outside the envelope, or "".
+  /// Why the flown state (or the reference system's) is outside the envelope, or why the run
+  /// cannot go on (fault()), or "".
   std::string divergence() const;
+  /// The first numerical fault since construction, or "": a non-finite command, controller state
+  /// or disturbance at a sample, or a Runge-Kutta stage with a non-finite state or an altitude
+  /// outside the atmosphere's band (that stage's derivative, and so the step, is then NaN). Nothing
+  /// non-finite reaches a factorisation or the atmosphere model; the run ends `diverged` with this
+  /// reason.
+  const std::string& fault() const { return fault_; }
   /// divergence().empty(), without building the message.
   bool within_envelope() const;
   /// Adds the plant step to the saturation time when a surface sits on a position limit.
@@ -64,6 +71,11 @@ class Simulator {
 
  private:
   airframe::Controls controls(const Vec& z, const Vec& cmd) const;
+  /// The ISA air data at altitude_m; false (and the fault recorded) outside the model's band.
+  bool air_data(double altitude_m, airframe::AirData& air) const;
+  /// air_data at x's altitude when every state of x is finite; false (the fault recorded) when
+  /// the models must not see x.
+  bool model_state(const airframe::StateVector& x, airframe::AirData& air) const;
   Vec3 cg_at(double t) const;
   /// The actuator targets: `cmd` saturated to each channel's position limits.
   void actuator_targets(const Vec& cmd, double* target) const;
@@ -122,6 +134,7 @@ class Simulator {
   std::deque<Vec3> delay_line_;  ///< surface commands waiting for the input delay
   long delay_samples_ = 0;
   bool noisy_ = false;
+  mutable std::string fault_;  ///< see fault(); set by the first fault only
 };
 
 /// [α, β, φ] of a plant state.

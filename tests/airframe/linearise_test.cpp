@@ -21,6 +21,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "l1andi/airframe/actuators.hpp"
+#include "l1andi/airframe/atmosphere.hpp"
 #include "l1andi/airframe/rcam.hpp"
 #include "l1andi/airframe/trim.hpp"
 #include "support/airframe.hpp"
@@ -215,6 +216,33 @@ TEST(LineariseRateLoop, RateBlocksAreTheThreeByThreeBlocksOfAAndB) {
       linearise(model, mass, model.nominal_mass_properties(), trimmed(model, mass));
   EXPECT_EQ(L.A_p, Mat3(L.A.block<3, 3>(si::p, si::p)));
   EXPECT_EQ(L.B_p, Mat3(L.B.block<3, 3>(si::p, 0)));
+}
+
+TEST(LineariseRateLoop, AtTheAtmosphereBandsEdgeTheAltitudeColumnIsOneSidedInsideIt) {
+  // A trim at −500 m, the ISA model's lower edge: the central difference of the altitude column
+  // would evaluate the atmosphere at −500.0005 m (it threw, so L1/MRAC at −500 m was an internal
+  // error). The one-sided difference inside the band is the density gradient's column: it
+  // agrees with a central difference 1 m higher to 1e-3 relative (the O(h) truncation, 1e-6,
+  // and ρ's change over 1 m, 1e-4, are far smaller; the tolerance leaves room for rounding).
+  const RcamModel model;
+  const MassProperties nominal = model.nominal_mass_properties();
+  auto trimmed_at = [&](double altitude_m) {
+    TrimRequest rq;
+    rq.airspeed_m_s = 80.0;
+    rq.altitude_m = altitude_m;
+    rq.mass = nominal;
+    const TrimResult r = trim(model, rq, TrimLimits::from(paper_actuators(2), 18.0 * kDeg));
+    EXPECT_EQ(r.status, TrimStatus::converged) << r.message;
+    return r.point;
+  };
+  const OperatingPoint edge = trimmed_at(kIsaMinAltitude_m);
+  Linearisation L;
+  ASSERT_NO_THROW(L = linearise(model, nominal, nominal, edge));
+  const Linearisation above = linearise(model, nominal, nominal, trimmed_at(-499.0));
+  const Eigen::VectorXd a = L.A.col(si::altitude), b = above.A.col(si::altitude);
+  ASSERT_TRUE(a.allFinite());
+  EXPECT_GT(b.norm(), 0.0);
+  EXPECT_LE((a - b).norm(), 1e-3 * b.norm()) << a.transpose() << "\n" << b.transpose();
 }
 
 TEST(LineariseRateLoop, G1EqualsBpWithoutCgOffset) {

@@ -5,6 +5,7 @@
 
 #include <Eigen/LU>
 #include <cmath>
+#include <limits>
 
 #include "support/testing.hpp"
 
@@ -86,6 +87,24 @@ TEST(OuterLoop, NearSingularS1IsGuardedNotNan) {
   EXPECT_TRUE(cmd.allFinite());
   EXPECT_TRUE(loop.signals().guarded);
   EXPECT_NEAR(loop.signals().det_S1, 0.0, 1e-12);
+}
+
+TEST(OuterLoop, NonFiniteInputsGiveANanCommandWithoutTheSvd) {
+  // A blown-up attitude (S1 of NaN angles) or f2 never reaches the SVD: the command is NaN (the
+  // simulator's marker for `diverged`), and the integral keeps its value.
+  for (int c = 0; c < 2; ++c) {
+    OuterLoop loop(OuterLoopParams{});
+    OuterLoopInput in;
+    in.x2_cmd = Eigen::Vector3d(0.01, 0.0, 0.02);
+    loop.update(in, 1e-3);  // one finite sample: a nonzero integral
+    const Eigen::Vector3d integral = loop.signals().integral;
+    ASSERT_NE(integral, Eigen::Vector3d::Zero());
+    if (c == 0) in.x2(0) = std::numeric_limits<double>::quiet_NaN();
+    if (c == 1) in.f2(2) = std::numeric_limits<double>::infinity();
+    EXPECT_FALSE(loop.update(in, 1e-3).allFinite()) << c;
+    EXPECT_TRUE(loop.signals().guarded) << c;
+    EXPECT_EQ(loop.signals().integral, integral) << c;
+  }
 }
 
 TEST(OuterLoop, RateCommandIsLimitedAndTheIntegralFrozen) {

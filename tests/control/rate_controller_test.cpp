@@ -663,6 +663,47 @@ TEST(RateControllerSignals, SingularNominalInputMatrixGivesAFiniteGuardedCommand
   }
 }
 
+TEST(RateControllerSignals, NonFiniteInputsGiveANonFiniteCommandWithoutFactorising) {
+  // A blown-up model or measurement (NaN, ±∞, or entries whose norm overflows) never reaches the
+  // inversion's SVD, which does not end normally on NaN (a bus error in the simulator): the
+  // command is NaN, the marker the simulator ends as `diverged`. Every kind, sampled and
+  // continuous mode, the linear baselines through a non-finite measurement.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (ControllerKind kind : {ControllerKind::ndi, ControllerKind::l1andi, ControllerKind::andi,
+                              ControllerKind::l1, ControllerKind::mrac}) {
+    for (double bad : {nan, inf, 1e300}) {
+      SCOPED_TRACE(std::string(to_string(kind)) + " " + std::to_string(bad));
+      RateController c(params(kind));
+      RateInput in;
+      in.omega_rad_s = Vector3d(0.3, -0.2, 0.1);
+      in.f1 = plant_F() * in.omega_rad_s;
+      in.G1 = plant_G();
+      if (kind == ControllerKind::l1 || kind == ControllerKind::mrac) {
+        if (bad == 1e300) continue;  // B_p is the parameter's: a finite measurement is finite
+        in.omega_rad_s(1) = bad;
+      } else {
+        in.G1(1, 1) = bad;
+        in.G1(0, 2) = bad;
+      }
+      EXPECT_FALSE(c.update(in, 1e-3).allFinite());
+      EXPECT_TRUE(c.signals().inversion_guarded);
+      EXPECT_FALSE(c.output(in, c.initial_state(Vector3d::Zero())).allFinite());
+    }
+  }
+}
+
+TEST(RateControllerParams, ANonFiniteLinearBaselineIsRefusedBeforeItsSvd) {
+  for (ControllerKind kind : {ControllerKind::l1, ControllerKind::mrac}) {
+    RateControllerParams p = params(kind);
+    p.B_p(1, 2) = std::numeric_limits<double>::quiet_NaN();
+    expect_error_subject([&] { p.validate(); }, "B_p");
+    p = params(kind);
+    p.A_p(0, 0) = std::numeric_limits<double>::infinity();
+    expect_error_subject([&] { p.validate(); }, "B_p");
+  }
+}
+
 TEST(RateControllerSignals, AndiAdaptiveCommandCancelsTheEstimate) {
   // ANDI / MRAC (docs/method.md §3): u_ad = −λ̂⁻¹(θ̂‖x‖∞ + σ̂), no filter; checked sample by sample.
   Plant plant;

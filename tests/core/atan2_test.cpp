@@ -65,7 +65,9 @@ TEST(TableAtan2, OutsideTheConeAndForNonFiniteArgumentsLibmDecides) {
                       {-8.5, 1.0},
                       {1.0, inf},
                       {inf, 1.0},
-                      {-inf, -inf}}) {
+                      {-inf, -inf},
+                      {inf, inf},  // t = ∞/∞ = NaN: once a NaN table index (a crash)
+                      {-inf, inf}}) {
     EXPECT_EQ(table_atan2(y, x), std::atan2(y, x)) << y << ", " << x;
   }
   EXPECT_TRUE(std::isnan(table_atan2(nan, 1.0)));

@@ -7,7 +7,9 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <optional>
 #include <random>
+#include <vector>
 
 namespace {
 
@@ -126,6 +128,66 @@ TEST(SustainedOscillation, EventsEndAtTheLastScheduledChange) {
   EXPECT_DOUBLE_EQ(l1andi::sim::events_end_s({step}, 12.0, 0.0), 14.5);
   EXPECT_DOUBLE_EQ(l1andi::sim::events_end_s({doublet}, 1e30, 0.0), 6.5);
   EXPECT_DOUBLE_EQ(l1andi::sim::events_end_s({doublet, ramp}, 1e30, 0.0), 16.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Command chatter at the controller rate (CommandChatter): the simulator feeds every sample.
+
+// The surface commands of a 20-s run at 1 kHz (sample k at t = k ms), aileron u(t) deg.
+std::optional<l1andi::sim::Oscillation> chatter_of(const std::function<double(long)>& aileron_deg,
+                                                   double duration_s = 20.0,
+                                                   double quiet_from_s = 0.0) {
+  OscillationCriteria c;
+  c.quiet_from_s = quiet_from_s;
+  l1andi::sim::CommandChatter chatter(l1andi::sim::oscillation_window_start(duration_s, c), c);
+  for (long k = 0; k <= std::lround(duration_s * 1000.0); ++k) {
+    chatter.add(0.001 * static_cast<double>(k),
+                l1andi::Vec3(aileron_deg(k) * kRad, -7.5 * kRad, 0.0));
+  }
+  return chatter.result();
+}
+
+// The Γ = 1e12 signature: the command alternates 5 ± 4 deg at every sample. Every sample of the
+// final 4 s reverses by 8 deg: amplitude 4 deg, 4001 reversals in 4 s, 500 Hz.
+TEST(CommandChatter, AnAlternationAtTheSampleRateIsFound) {
+  const auto o = chatter_of([](long k) { return 5.0 + (k % 2 == 0 ? 4.0 : -4.0); });
+  ASSERT_TRUE(o.has_value());
+  EXPECT_EQ(o->signal, "aileron command");
+  EXPECT_EQ(o->unit, "deg");
+  EXPECT_NEAR(o->amplitude, 4.0, 1e-9);
+  EXPECT_DOUBLE_EQ(o->window_s, 4.0);
+  EXPECT_NEAR(o->frequency_hz, 4001.0 / 8.0, 1e-9);
+  EXPECT_EQ(
+      l1andi::sim::describe(*o),
+      "sustained oscillation in aileron command: amplitude 4 deg at 500 Hz over the last 4 s");
+}
+
+// Sensor-class noise on the command: 0.5 deg standard deviation (above the campaign's largest,
+// ANDI's rudder at about 0.44 deg) reverses by 1 deg at about 5 % of the samples (both steps
+// of N(0, 2·0.25) beyond 1 deg with opposite signs), far below one half.
+TEST(CommandChatter, SensorClassNoiseIsNotChatter) {
+  std::mt19937_64 rng(20261212);
+  std::normal_distribution<double> noise(0.0, 0.5);
+  std::vector<double> u(20001);
+  for (double& v : u) v = 3.0 + noise(rng);
+  EXPECT_FALSE(chatter_of([&](long k) { return u[static_cast<std::size_t>(k)]; }).has_value());
+}
+
+// A limit cycle of 10 deg at 2.5 Hz moves the command by at most 0.16 deg per sample: no chatter
+// (the log-based test judges it); nor is an alternation of 0.9 deg steps, below the 1-deg floor.
+TEST(CommandChatter, SlowOscillationsAndSmallStepsAreNotChatter) {
+  EXPECT_FALSE(
+      chatter_of([](long k) { return 10.0 * std::sin(2 * kPi * 2.5 * 0.001 * k); }).has_value());
+  EXPECT_FALSE(chatter_of([](long k) { return k % 2 == 0 ? 0.45 : -0.45; }).has_value());
+}
+
+// Chatter that stops before the final window, or a run whose quiet part is shorter than 2 s, is
+// not judged (the window of sustained_oscillation).
+TEST(CommandChatter, OnlyTheQuietFinalWindowIsJudged) {
+  EXPECT_FALSE(
+      chatter_of([](long k) { return k < 15000 ? (k % 2 == 0 ? 4.0 : -4.0) : 0.0; }).has_value());
+  EXPECT_FALSE(chatter_of([](long k) { return k % 2 == 0 ? 4.0 : -4.0; }, 20.0, 17.5).has_value());
+  EXPECT_TRUE(chatter_of([](long k) { return k % 2 == 0 ? 4.0 : -4.0; }, 20.0, 16.0).has_value());
 }
 
 }  // namespace

@@ -7,7 +7,8 @@
 //   Paper (67): ω̇ = f1(x) + G1(x) δ for the controller's nominal model (Δr = 0, nominal inertia):
 //   the CG effects reach the controller only as the disturbance (docs/method.md §6).
 // Derivatives by central differences with per-variable steps h_i = 1e-6 max(1, |x_i|):
-// truncation O(h²) and rounding O(ε/h) both near 1e-10 relative for these smooth models.
+// truncation O(h²) and rounding O(ε/h) both near 1e-10 relative for these smooth models; at an
+// edge of the atmosphere's altitude band the altitude column is a one-sided difference inside it.
 
 #include <Eigen/Core>
 
@@ -26,6 +27,8 @@ struct Linearisation {
 
 /// Nominal rate dynamics of (67): G1 = ∂ω̇/∂δ and f1 = ω̇ − G1 δ for the mass properties
 /// `nominal` with Δr forced to 0 (the controller knows the mass and inertia, not the CG shift).
+/// A non-finite nominal inertia is never factorised: f1, G1 are then NaN (the non-finite marker
+/// that the controller passes on and the simulator ends as `diverged`).
 struct RateDynamics {
   Vec3 f1 = Vec3::Zero();
   Mat3 G1 = Mat3::Zero();

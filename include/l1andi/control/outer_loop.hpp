@@ -10,6 +10,8 @@
 // det S1 = −(cosα + sinα cosφ tanθ + sinφ tanβ tanθ): near its zeros the inversion is replaced
 // by a truncated-SVD solve and reported (`guarded`), never NaN. The rate command is limited to
 // ±rate_limit_rad_s per axis. The integral is Euler-integrated at the controller sample time.
+// Non-finite inputs (S1 or ẋ2,des − f2) never reach the SVD: the command is then NaN (the
+// non-finite marker the simulator ends as `diverged`).
 
 #include <Eigen/Core>
 

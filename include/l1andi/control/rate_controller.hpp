@@ -25,6 +25,8 @@
 // dt < a/(Γ g² p φ²) only, per channel (docs/method.md §2); `adaptation_step_limit` reports it.
 // Continuous mode (`initial_state`, `output`, `state_derivative`): the same laws as ODEs for the
 // caller to integrate with the plant (the projection is then the smooth (18) without a clamp).
+// Non-finite inputs or estimates (a blow-up) never reach a factorisation: the inversion then
+// returns NaN, so the command is non-finite — the marker the simulator ends as `diverged`.
 
 #include <Eigen/Core>
 #include <string>
@@ -52,7 +54,8 @@ struct RateControllerParams {
   Eigen::Vector3d u_trim_rad = Eigen::Vector3d::Zero();
 
   /// Throws l1andi::Error naming the parameter (non-positive gains, Q not SPD, boxes not
-  /// containing their nominal values λ = 1, θ = σ = 0, singular B_p for L1/MRAC).
+  /// containing their nominal values λ = 1, θ = σ = 0, a non-finite or singular linear model
+  /// A_p, B_p, u_trim for L1/MRAC).
   void validate() const;
 };
 

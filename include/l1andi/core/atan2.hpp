@@ -19,7 +19,7 @@
 // Bound: 3.5 ulp(result) + 2⁻⁵⁹ (measured: 2.08 ulp at ten million points; libm's atan2: 0.52
 // ulp); core/atan2_test checks it against long double atan2l.
 // At k = 0 the series alone gives atan t; atan2(±0, x) = ±0 as libm. Elsewhere (x ≤ 0, |y| > 8 x,
-// NaN, Inf) std::atan2 decides. A pure function of (y, x), so campaigns stay bitwise
+// NaN, x = ∞) std::atan2 decides. A pure function of (y, x), so campaigns stay bitwise
 // reproducible.
 #include <cmath>
 
@@ -40,7 +40,8 @@ const double* atan_table();
 /// atan2(y, x) in rad, see the top of this file for the method and the accuracy (named so that
 /// it never hides std::atan2 by accident).
 inline double table_atan2(double y, double x) {
-  if (!(x > 0.0 && std::fabs(y) <= kAtan2TableRange * x)) return std::atan2(y, x);
+  // x = +∞ with y = ±∞ would give t = NaN and a NaN table index: libm decides for infinite x.
+  if (!(x > 0.0 && x < HUGE_VAL && std::fabs(y) <= kAtan2TableRange * x)) return std::atan2(y, x);
   if (y == 0.0) return y;  // atan2(±0, x > 0) = ±0
   static const double* const table = detail::atan_table();
   const double t = y / x;

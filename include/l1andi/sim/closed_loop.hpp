@@ -35,13 +35,19 @@
 //
 // Outcomes are statuses: `diverged` (with the time) when a state becomes non-finite or leaves
 // the envelope (|rates| > 5 rad/s, airspeed outside 0.3 … 3 × trim, altitude outside the ISA
-// range); `unstable` when the run ends in a sustained oscillation (oscillation.hpp: a limit
-// cycle or a growing oscillation the limits keep inside the envelope); `saturated` when a
+// range, or a numerical blow-up: a non-finite command or controller state, a Runge-Kutta stage
+// that leaves the atmosphere's band — nothing non-finite reaches a factorisation or the models,
+// and a model that still refuses a state ends the run the same way, with its message);
+// `unstable` when the run ends in a sustained oscillation (oscillation.hpp: a limit
+// cycle or a growing oscillation the limits keep inside the envelope, or surface commands that
+// chatter at the controller rate); `saturated` when a
 // surface sat on a position limit for more than `saturation_limit_s` in total; `ok` otherwise.
 // `unstable` takes precedence over `saturated` (the reason then names both). app::run_scenario
 // also marks a run `unstable` when its linearised closed loop at trim has an unstable mode.
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -85,6 +91,16 @@ control::RateControllerParams with_linear_baseline(control::RateControllerParams
                                                    const airframe::MassProperties& nominal,
                                                    const airframe::OperatingPoint& trim);
 
+/// Size limits of one run (docs/errors.md "Limits"; the design reader refuses a scenario beyond
+/// them before any work, `simulate` throws l1andi::Error("sim", …) as for misuse):
+///   plant steps duration_s / plant_dt_s ≤ kMaxPlantSteps — at about 1.5 µs a sampled-mode step,
+///     half a minute of computing per controller (an hour at 1 kHz is 3.6e6);
+///   logged samples steps / log_every + 1 ≤ kMaxLoggedSamples — a LogSample is about 500 bytes,
+///     so a run's log stays under 200 MB (an hour at the default 100 Hz is 360 001 samples).
+/// The schema bounds duration_s ≤ 3600 s and the steps ≥ 1e-5 s.
+inline constexpr long kMaxPlantSteps = 20'000'000;
+inline constexpr long kMaxLoggedSamples = 400'000;
+
 struct SimConfig {
   double duration_s = 20.0;
   double plant_dt_s = 1e-3;
@@ -121,6 +137,13 @@ struct SimConfig {
   std::function<void(double t_s)> progress;
 };
 
+/// The plant steps of a run, duration_s / plant_dt_s (as a double: huge before the limits are
+/// checked), and its logged samples, round(steps) / log_every + 1 (for steps ≤ kMaxPlantSteps).
+inline double plant_steps(const SimConfig& c) { return c.duration_s / c.plant_dt_s; }
+inline long logged_samples(const SimConfig& c) {
+  return std::lround(plant_steps(c)) / std::max(1, c.log_every) + 1;
+}
+
 enum class RunStatus { ok, diverged, saturated, unstable };
 const char* to_string(RunStatus s);
 
@@ -149,9 +172,10 @@ struct SimResult {
   std::vector<LogSample> log;
 };
 
-/// Flies one run from the setup's trim point. Throws for noise without `standard_normal`. Outcomes are statuses, never throws (except for
-/// misuse: non-positive steps, a controller step not a multiple of the plant step, a reference
-/// system for an unfiltered controller, a missing model).
+/// Flies one run from the setup's trim point. Throws for noise without `standard_normal`. Outcomes
+/// are statuses, never throws (except for misuse: non-positive steps, a controller step not a
+/// multiple of the plant step, a reference system for an unfiltered controller, a missing model, a
+/// run beyond kMaxPlantSteps or kMaxLoggedSamples).
 SimResult simulate(const ClosedLoopSetup& setup, const SimConfig& config);
 
 }  // namespace l1andi::sim

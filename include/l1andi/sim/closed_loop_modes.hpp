@@ -14,6 +14,8 @@
 // (adaptive kinds only), and the integrals. ψ, north and east are left out: nothing feeds back
 // from them. Eigenvalues with |s| < 1e-3 rad/s are `neutral` (the estimates θ̂ and λ̂ do not move
 // at trim, where ‖x‖∞ = 0 and u_a = 0; integrators) and are excluded from the least damping.
+// Where a perturbation on one side leaves the models' range (the altitude at an edge of the
+// atmosphere's band) that column is a one-sided difference on the other side.
 
 #include <complex>
 #include <vector>
@@ -36,6 +38,9 @@ struct ClosedLoopModes {
   double min_damping_frequency_rad_s = 0.0;
   double max_real_part = 0.0;  ///< largest Re s over all modes, 1/s
   bool stable = true;          ///< every non-neutral mode has Re s < 0
+  /// False when the Jacobian is not finite (a blow-up within one controller period of a 1e-6
+  /// perturbation): then no modes, stable = false, min_damping = −1, max_real_part = +∞.
+  bool finite = true;
 };
 
 inline constexpr double kNeutralModeFrequency = 1e-3;

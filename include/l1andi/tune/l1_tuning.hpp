@@ -88,11 +88,16 @@ struct EnvelopePoint {
 enum class Objective { bound, sim, mixed };
 const char* to_string(Objective o);
 
+/// The smallest λmin the L1 analysis takes (the design schema's limit of /tuning/lambda_min):
+/// below it the certified L1 norm of H1, whose filter pole is λmin K_D, fails or takes unbounded
+/// time, and an effectiveness below 0.1 % is a lost surface rather than an uncertainty.
+inline constexpr double kMinLambdaMin = 1e-3;
+
 struct TuningSpec {
   Range K_D{1.0, 500.0}, Gamma{1.0, 1e5};
   std::array<Range, 3> q{Range{0.1, 1000.0}, Range{0.1, 1000.0}, Range{0.1, 1000.0}};
   std::optional<std::array<Range, 3>> omega_rad_s;  ///< absent: ω fixed at the start value
-  double lambda_min = 0.2;                          ///< λ_w of (16) and (43), in (0, 1]
+  double lambda_min = 0.2;  ///< λ_w of (16) and (43), in [kMinLambdaMin, 1]
   UncertaintyBounds uncertainty;
   double condition_margin = 0.1;           ///< (16) with ‖H1‖θ_b ≤ 1 − margin
   double filter_bandwidth_fraction = 0.5;  ///< of the actuator bandwidth
