@@ -127,7 +127,8 @@ TEST_F(NumericalOutcomes, LeavingTheAtmosphereBandIsTheRunsOutcome) {
                           " --set /flight_condition/altitude_m=-300");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::map<std::string, json> runs;
-  for (const json& run : json::parse(r.out).at("runs")) runs[run.at("controller")] = run;
+  const json out = json::parse(r.out);
+  for (const json& one : out.at("runs")) runs[one.at("controller")] = one;
   ASSERT_EQ(runs.size(), 5u);
   EXPECT_EQ(runs.at("andi").at("status"), "diverged");
   const std::string reason = runs.at("andi").at("reason");
