@@ -219,9 +219,12 @@ TEST_F(NumericalOutcomes, RunSizesBeyondTheLimitsAreBadInputBeforeAnyWork) {
 
 // A number beyond the option's integer type is refused, not clamped to the 64-bit maximum (which
 // `--force` then flew as 9.2e18 runs); so are a negative seed, hexadecimal and exponent forms.
+// (The design is made invalid too, so that a regression ends at the design, exit 2 with another
+// message, instead of flying: the options are checked first.)
 TEST_F(NumericalOutcomes, IntegerOptionsOutOfRangeAreRefusedNotClamped) {
   const fs::path dir = dir_ / "c";
-  const std::string campaign = "campaign " + quote(kCruise) + " -o " + quote(dir.string());
+  const std::string campaign = "campaign " + quote(kCruise) + " -o " + quote(dir.string()) +
+                               " --set /campaign/runs=0";
   for (const char* force : {"", " --force"}) {
     const RunResult r = run(campaign + " --runs 99999999999999999999" + force);
     EXPECT_EQ(r.exit_code, 2) << r.err;
