@@ -192,6 +192,7 @@ add_library(l1andi_design
   src/design/design_file.cpp
   src/design/scenarios.cpp
   src/design/campaign_section.cpp
+  src/design/campaign_settings.cpp
   src/design/plausibility.cpp
   src/design/tuning_section.cpp)
 target_link_libraries(l1andi_design PUBLIC l1andi_analysis l1andi_airframe l1andi_control l1andi_sim
@@ -200,26 +201,31 @@ target_link_libraries(l1andi_design PUBLIC l1andi_analysis l1andi_airframe l1and
                       PRIVATE valijson)
 
 # Running a design's scenarios (trim once, fly, measure): simulate, campaigns, the tuner.
-add_library(l1andi_app
-  src/app/scenario_run.cpp
-  src/app/tuning_closed_loop.cpp)
-target_link_libraries(l1andi_app PUBLIC l1andi_design l1andi_sim)
-
-# Monte Carlo campaigns (docs/campaigns.md): runner (threads, runs.jsonl, resume, shards, merge) and
-# the statistics (Boost.Math Clopper-Pearson).
-# The campaign-log reader (runs.jsonl is outside data: fuzzed, tests/fuzz) on its own, so that
-# the fuzz build needs only the design layer.
-add_library(l1andi_campaign_log
-  src/campaign/run_log.cpp)
-target_link_libraries(l1andi_campaign_log PUBLIC l1andi_design)
-target_compile_options(l1andi_campaign_log PRIVATE -Wno-array-bounds -Wno-restrict
-                       -Wno-stringop-overflow)
+# Monte Carlo campaigns (docs/campaigns.md): the runner (threads, run order, the flyer and sink
+# supplied by the caller), the typed results and the statistics (Boost.Math Clopper-Pearson).
+# No file format and no design: report writes and reads the records, app flies the cases.
 add_library(l1andi_campaign
+  src/campaign/results.cpp
   src/campaign/runner.cpp
   src/campaign/statistics.cpp)
-target_link_libraries(l1andi_campaign PUBLIC l1andi_app l1andi_report l1andi_campaign_spec
-                      l1andi_campaign_log Boost::headers Threads::Threads)
+target_link_libraries(l1andi_campaign PUBLIC l1andi_campaign_spec l1andi_sim Boost::headers
+                      Threads::Threads)
 target_compile_options(l1andi_campaign PRIVATE -Wno-array-bounds -Wno-restrict -Wno-stringop-overflow)
+
+add_library(l1andi_app
+  src/app/scenario_run.cpp
+  src/app/tuning_closed_loop.cpp
+  src/app/campaign_flyer.cpp)
+target_link_libraries(l1andi_app PUBLIC l1andi_design l1andi_sim l1andi_campaign)
+
+# The campaign-log reader and the JSON forms of the campaign's records (runs.jsonl is outside
+# data: fuzzed, tests/fuzz) on their own, so that the fuzz build needs only the design layer.
+add_library(l1andi_campaign_log
+  src/report/run_log.cpp
+  src/report/campaign_json.cpp)
+target_link_libraries(l1andi_campaign_log PUBLIC l1andi_design l1andi_campaign)
+target_compile_options(l1andi_campaign_log PRIVATE -Wno-array-bounds -Wno-restrict
+                       -Wno-stringop-overflow)
 
 # The main job (l1andi run): every stage from design to report.json and report.html. The git commit
 # and build settings are recorded in the report's traceability block (configure-time values).
@@ -255,9 +261,10 @@ add_library(l1andi_report
   src/report/json_checks.cpp
   src/report/json_results.cpp
   src/report/simulation_results.cpp
-  src/report/tune_json.cpp)
+  src/report/tune_json.cpp
+  src/report/campaign_folder.cpp)
 target_link_libraries(l1andi_report PUBLIC l1andi_analysis l1andi_airframe l1andi_app l1andi_tune
-                      nlohmann_json::nlohmann_json)
+                      l1andi_campaign_log nlohmann_json::nlohmann_json)
 
 add_executable(l1andi
   src/cli/main.cpp

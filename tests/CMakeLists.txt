@@ -107,9 +107,10 @@ target_link_libraries(tune_cli_tests PRIVATE nlohmann_json::nlohmann_json)
 l1andi_add_test(campaign_tests
   campaign/statistics_test.cpp
   campaign/campaign_test.cpp
+  campaign/results_test.cpp
   campaign/metric_table_test.cpp
   campaign/ziggurat_test.cpp)
-target_link_libraries(campaign_tests PRIVATE l1andi_campaign)
+target_link_libraries(campaign_tests PRIVATE l1andi_campaign l1andi_report)
 
 # The main job: report.json against docs/report.schema.json, a self-contained report.html.
 l1andi_add_test(job_tests

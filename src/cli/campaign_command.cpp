@@ -11,10 +11,14 @@
 #include "campaign_internal.hpp"
 #include "cli_options.hpp"
 #include "exit_codes.hpp"
+#include "l1andi/app/campaign_flyer.hpp"
 #include "l1andi/campaign/campaign.hpp"
 #include "l1andi/core/inert_text.hpp"
+#include "l1andi/core/sha256.hpp"
+#include "l1andi/design/campaign_settings.hpp"
 #include "l1andi/design/design_file.hpp"
 #include "l1andi/design/json_input.hpp"
+#include "l1andi/report/campaign_json.hpp"
 #include "load_design.hpp"
 
 namespace l1andi::cli {
@@ -51,6 +55,14 @@ campaign::CampaignSpec campaign_spec_of(const design::Design& d, const CampaignO
     }
   }
   return c;
+}
+
+campaign::CampaignHeader campaign_header_of(const design::Design& d,
+                                            const campaign::CampaignSettings& s,
+                                            const std::string& gains_source,
+                                            const std::vector<design::Override>& overrides) {
+  return campaign::campaign_header(s, sha256_hex(d.document.dump()), d.rate_controller,
+                                   {gains_source, report::override_texts(overrides)});
 }
 
 namespace {
@@ -250,16 +262,20 @@ int run_campaign_cli(const CampaignOptionsCli& o) {
   if (o.mpi) return run_campaign_mpi(o);
   const design::Design d = load_campaign_design(o.design, o.sets);
   const campaign::CampaignSpec c = campaign_spec_of(d, o);
-  campaign::CampaignOptions opt;
+  const campaign::CampaignSettings settings = design::campaign_settings(d, c);
+  report::FolderOptions opt;
   opt.out_dir = o.output_dir;
   opt.threads = o.threads;
   opt.resume = o.resume;
-  opt.identity.overrides = design::parse_overrides(o.sets);  // the design's gains ("design")
   std::string how;
   parse_shard(o.shard, opt.shard_index, opt.shard_count, how);
   bool shown = false;
   opt.progress = terminal_progress(shown, "campaign");
-  const nlohmann::json summary = campaign::run_campaign(d, c, opt);
+  const app::DesignCaseFlyer flyer(d, c);
+  // The design's gains ("design"), with the command line's overrides.
+  const nlohmann::json summary = report::fly_campaign_folder(
+      flyer, settings, campaign_header_of(d, settings, "design", design::parse_overrides(o.sets)),
+      opt);
   if (shown) std::fprintf(stderr, "\n");
   std::cout << summary.dump(2) << "\n";
   std::cout.flush();  // the summary before the verdict line on stderr
@@ -278,9 +294,9 @@ int run_campaign_cli(const CampaignOptionsCli& o) {
 
 int run_merge_cli(const CampaignOptionsCli& o) {
   // The campaign as its shards recorded it; the options, when given, only cross-check it.
-  const campaign::LoggedCampaign logged = campaign::read_logged_campaign(
+  const report::LoggedCampaign logged = report::read_logged_campaign(
       (std::filesystem::path(o.merge_dirs.at(0)) / "runs.jsonl").string());
-  const std::vector<design::Override>& overrides = logged.identity.overrides;
+  const std::vector<design::Override>& overrides = logged.overrides;
   if (!o.sets.empty()) {
     const std::vector<design::Override> given = design::parse_overrides(o.sets);
     bool same = given.size() == overrides.size();
@@ -309,7 +325,7 @@ int run_merge_cli(const CampaignOptionsCli& o) {
     only_controllers.runs.reset();
     only_controllers.seed.reset();
     const std::vector<control::ControllerKind> given =
-        campaign::campaign_controllers(d, campaign_spec_of(d, only_controllers));
+        design::campaign_controllers(d, campaign_spec_of(d, only_controllers));
     if (given != logged.controllers) {
       throw design::InputError("--controller", "",
                                "the shards fly " + describe_controllers(logged.controllers) +
@@ -320,12 +336,14 @@ int run_merge_cli(const CampaignOptionsCli& o) {
   c.runs = logged.runs;
   c.seed = logged.seed;
   c.controllers = logged.controllers;
-  campaign::MergeOptions m;
-  m.identity = logged.identity;
+  const campaign::CampaignSettings settings = design::campaign_settings(d, c);
+  report::MergeOptions m;
   m.partial = o.partial;
   std::vector<std::string> notes;
   m.note = [&notes](const std::string& note) { notes.push_back(note); };
-  const nlohmann::json summary = campaign::merge_campaigns(o.merge_dirs, o.output_dir, d, c, m);
+  const nlohmann::json summary = report::merge_campaigns(
+      o.merge_dirs, o.output_dir, settings,
+      campaign_header_of(d, settings, logged.gains_source, logged.overrides), m);
   std::cout << summary.dump(2) << "\n";
   std::cout.flush();
   for (const std::string& note : notes) {

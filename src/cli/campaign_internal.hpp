@@ -8,6 +8,7 @@
 #include "campaign_command.hpp"
 #include "l1andi/campaign/campaign.hpp"
 #include "l1andi/design/design_file.hpp"
+#include "l1andi/report/campaign_folder.hpp"
 
 namespace l1andi::cli {
 
@@ -20,6 +21,12 @@ design::Design load_campaign_design(const std::string& path,
                                     bool print_warnings = true);
 /// The design's campaign with the command line's --runs, --seed and --controller.
 campaign::CampaignSpec campaign_spec_of(const design::Design& d, const CampaignOptionsCli& o);
+/// The campaign's header (without a shard): the design identified by the SHA-256 of its resolved
+/// document, its gains ("design" or "tuned": `gains_source`) and the overrides applied.
+campaign::CampaignHeader campaign_header_of(const design::Design& d,
+                                            const campaign::CampaignSettings& s,
+                                            const std::string& gains_source,
+                                            const std::vector<design::Override>& overrides);
 /// The exit code of a summary (campaign and merge): kExitVerdictFailed when any requirement of
 /// any controller flown has the verdict FAIL (one line on stderr naming them), else kExitOk
 /// (PASS and INCONCLUSIVE). Called after summary.json is written and printed.

@@ -26,8 +26,10 @@
 #include "campaign_command.hpp"
 #include "campaign_internal.hpp"
 #include "exit_codes.hpp"
+#include "l1andi/app/campaign_flyer.hpp"
 #include "l1andi/campaign/campaign.hpp"
 #include "l1andi/core/error.hpp"
+#include "l1andi/design/campaign_settings.hpp"
 #include "l1andi/design/json_input.hpp"
 #include "report_error.hpp"
 
@@ -73,7 +75,8 @@ int run_campaign_mpi(const CampaignOptionsCli& o) {
   const int rank = mpi.rank(), size = mpi.size();
   nlohmann::json summary;
   design::Design d;
-  campaign::CampaignSpec c;
+  campaign::CampaignSettings settings;
+  campaign::CampaignHeader header;
 
   // 1. Every rank flies its shard.
   std::exception_ptr failure;
@@ -89,19 +92,21 @@ int run_campaign_mpi(const CampaignOptionsCli& o) {
                                "a campaign log exists: use --resume, or another -o");
     }
     d = load_campaign_design(o.design, o.sets, rank == 0);  // warnings once, by rank 0
-    c = campaign_spec_of(d, o);
-    campaign::CampaignOptions opt;
+    const campaign::CampaignSpec c = campaign_spec_of(d, o);
+    settings = design::campaign_settings(d, c);
+    header = campaign_header_of(d, settings, "design", design::parse_overrides(o.sets));
+    report::FolderOptions opt;
     opt.out_dir = shard_dir(o.output_dir, rank, size);
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     opt.threads =
         o.threads > 0 ? o.threads : std::max(1, static_cast<int>(cores) / mpi.node_size());
     opt.resume = o.resume;
-    opt.identity.overrides = design::parse_overrides(o.sets);
     opt.shard_index = rank;
     opt.shard_count = size;
     bool shown = false;
     if (rank == 0) opt.progress = terminal_progress(shown, "campaign (rank 0's shard)");
-    campaign::run_campaign(d, c, opt);
+    const app::DesignCaseFlyer flyer(d, c);
+    report::fly_campaign_folder(flyer, settings, header, opt);
     if (shown) std::fprintf(stderr, "\n");
   } catch (...) {
     failure = std::current_exception();
@@ -123,9 +128,7 @@ int run_campaign_mpi(const CampaignOptionsCli& o) {
     try {
       std::vector<std::string> dirs;
       for (int r = 0; r < size; ++r) dirs.push_back(shard_dir(o.output_dir, r, size));
-      campaign::MergeOptions m;
-      m.identity.overrides = design::parse_overrides(o.sets);
-      summary = campaign::merge_campaigns(dirs, o.output_dir, d, c, m);
+      summary = report::merge_campaigns(dirs, o.output_dir, settings, header);
       std::cout << summary.dump(2) << "\n";
       std::cout.flush();
       code = summary_exit_code(summary, "campaign");

@@ -9,8 +9,11 @@
 
 #include "campaign_internal.hpp"
 #include "cli_options.hpp"
+#include "l1andi/app/campaign_flyer.hpp"
 #include "l1andi/app/scenario_run.hpp"
 #include "l1andi/campaign/campaign.hpp"
+#include "l1andi/design/campaign_settings.hpp"
+#include "l1andi/report/campaign_json.hpp"
 #include "l1andi/core/error.hpp"
 #include "l1andi/core/inert_text.hpp"
 #include "l1andi/core/output_file.hpp"
@@ -81,16 +84,17 @@ int replay_campaign_run(const SimulateOptions& o) {
   if (!o.output_dir.empty()) {
     check_output_folder(o.output_dir);
     if (std::filesystem::is_directory(o.output_dir)) {
-      for (control::ControllerKind k : campaign::campaign_controllers(d, c)) {
+      for (control::ControllerKind k : design::campaign_controllers(d, c)) {
         check_output_file(csv_path(k));
       }
     }
   }
   std::vector<std::pair<std::string, std::string>> csvs;
+  const app::DesignCaseFlyer flyer(d, c, [&](control::ControllerKind k, const sim::SimResult& r) {
+    if (!o.output_dir.empty()) csvs.emplace_back(csv_path(k), report::run_csv(r));
+  });
   const nlohmann::json line =
-      campaign::fly_run(d, c, run, [&](control::ControllerKind k, const sim::SimResult& r) {
-        if (!o.output_dir.empty()) csvs.emplace_back(csv_path(k), report::run_csv(r));
-      });
+      report::run_record_json(campaign::fly_run(flyer, design::campaign_settings(d, c), run));
   if (!o.output_dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(o.output_dir, ec);

@@ -15,16 +15,20 @@
 #include <thread>
 
 #include "l1andi/analysis/l1_design.hpp"
+#include "l1andi/app/campaign_flyer.hpp"
 #include "l1andi/app/scenario_run.hpp"
 #include "l1andi/app/tuning_closed_loop.hpp"
 #include "l1andi/campaign/campaign.hpp"
 #include "l1andi/core/error.hpp"
 #include "l1andi/core/output_file.hpp"
 #include "l1andi/core/version.hpp"
+#include "l1andi/design/campaign_settings.hpp"
 #include "l1andi/design/json_input.hpp"
 #include "l1andi/design/tuning.hpp"
 #include "l1andi/job/bound_assumptions.hpp"
 #include "l1andi/job/paper_claims.hpp"
+#include "l1andi/report/campaign_folder.hpp"
+#include "l1andi/report/campaign_json.hpp"
 #include "l1andi/report/json_results.hpp"
 #include "l1andi/report/simulation_results.hpp"
 #include "l1andi/report/tune_json.hpp"
@@ -654,11 +658,16 @@ nlohmann::json run_main_job(const MainJobOptions& o) {
     stage("campaign");
     campaign::CampaignSpec c = *flown.campaign;
     if (o.runs) c.runs = *o.runs;
-    campaign::CampaignOptions co;
+    report::FolderOptions co;
     co.out_dir = (fs::path(out_dir) / "campaign").string();
     co.threads = threads;
-    co.identity = {flown_gains, o.overrides};  // the campaign's header states the flown gains
-    const nlohmann::json summary = campaign::run_campaign(flown, c, co);
+    const campaign::CampaignSettings settings = design::campaign_settings(flown, c);
+    // The campaign's header states the flown gains.
+    const campaign::CampaignHeader header = campaign::campaign_header(
+        settings, sha256_hex(flown.document.dump()), flown.rate_controller,
+        {flown_gains, report::override_texts(o.overrides)});
+    const app::DesignCaseFlyer flyer(flown, c);
+    const nlohmann::json summary = report::fly_campaign_folder(flyer, settings, header, co);
     record_campaign_files(folder);
     report["campaign"] = summary;
     // Every worst run is replayable from the flown design written beside the report.

@@ -11,10 +11,14 @@
 #include <fstream>
 #include <numeric>
 
+#include "l1andi/app/campaign_flyer.hpp"
 #include "l1andi/campaign/random.hpp"
 #include "l1andi/core/error.hpp"
 #include "l1andi/core/sha256.hpp"
+#include "l1andi/design/campaign_settings.hpp"
 #include "l1andi/design/json_input.hpp"
+#include "l1andi/report/campaign_folder.hpp"
+#include "l1andi/report/campaign_json.hpp"
 #include "support/cli.hpp"
 
 namespace l1andi::campaign {
@@ -163,6 +167,43 @@ TEST(Dispersion, DrawsDependOnlyOnSeedRunAndParameter) {
 
 // ---- the runner ---------------------------------------------------------------------------------
 
+// The runner wired as the command line wires it: the design's flyer (app), the JSONL writer and
+// reader of the campaign folder (report).
+struct CampaignOptions {
+  std::string out_dir;
+  int threads = 0;
+  int shard_index = 0, shard_count = 1;
+  bool resume = false;
+  CampaignIdentity identity;
+};
+CampaignHeader header_of(const design::Design& d, const CampaignSettings& s,
+                         const CampaignIdentity& id) {
+  return campaign_header(s, sha256_hex(d.document.dump()), d.rate_controller, id);
+}
+nlohmann::json fly_folder(const design::Design& d, const CampaignSpec& c,
+                          const CampaignOptions& o) {
+  const CampaignSettings s = design::campaign_settings(d, c);
+  const app::DesignCaseFlyer flyer(d, c);
+  report::FolderOptions f;
+  f.out_dir = o.out_dir;
+  f.threads = o.threads;
+  f.shard_index = o.shard_index;
+  f.shard_count = o.shard_count;
+  f.resume = o.resume;
+  return report::fly_campaign_folder(flyer, s, header_of(d, s, o.identity), f);
+}
+nlohmann::json merge_folders(const std::vector<std::string>& dirs, const std::string& out,
+                             const design::Design& d, const CampaignSpec& c,
+                             const CampaignIdentity& id = {}) {
+  const CampaignSettings s = design::campaign_settings(d, c);
+  return report::merge_campaigns(dirs, out, s, header_of(d, s, id));
+}
+// Run `run` of the campaign flown again, as its line of runs.jsonl.
+std::string replayed_line(const design::Design& d, const CampaignSpec& c, long run) {
+  const app::DesignCaseFlyer flyer(d, c);
+  return report::run_record_json(fly_run(flyer, design::campaign_settings(d, c), run)).dump();
+}
+
 class CampaignRunner : public l1andi::testing::TempDirTest {
  protected:
   void SetUp() override {
@@ -188,7 +229,7 @@ class CampaignRunner : public l1andi::testing::TempDirTest {
     o.shard_index = shard;
     o.shard_count = shards;
     o.resume = resume;
-    return run_campaign(design_, *design_.campaign, o);
+    return fly_folder(design_, *design_.campaign, o);
   }
   std::string file(const std::string& dir, const std::string& name) {
     return slurp(dir_ / dir / name);
@@ -213,7 +254,7 @@ TEST_F(CampaignRunner, FourMergedShardsEqualOneCampaign) {
     run("shard" + std::to_string(k), 1, k, 4);
     dirs.push_back((dir_ / ("shard" + std::to_string(k))).string());
   }
-  merge_campaigns(dirs, (dir_ / "merged").string(), design_, *design_.campaign);
+  merge_folders(dirs, (dir_ / "merged").string(), design_, *design_.campaign);
   EXPECT_EQ(file("whole", "summary.json"), file("merged", "summary.json"));
   EXPECT_EQ(whole.at("runs"), 8);
 }
@@ -287,7 +328,7 @@ TEST_F(CampaignRunner, ALogFlownWithOtherGainsIsNotResumed) {
   o.out_dir = (dir_ / "g").string();
   o.threads = 2;
   o.identity.gains_source = "tuned";
-  run_campaign(tuned, *tuned.campaign, o);
+  fly_folder(tuned, *tuned.campaign, o);
   const fs::path log = dir_ / "g" / "runs.jsonl";
   const std::string text = file("g", "runs.jsonl");
   std::size_t cut = 0;
@@ -295,17 +336,17 @@ TEST_F(CampaignRunner, ALogFlownWithOtherGainsIsNotResumed) {
   std::ofstream(log, std::ios::binary | std::ios::trunc) << text.substr(0, cut);
   o.resume = true;
   o.identity.gains_source = "design";
-  const design::InputError e = input_error([&] { run_campaign(design_, *design_.campaign, o); });
+  const design::InputError e = input_error([&] { fly_folder(design_, *design_.campaign, o); });
   EXPECT_EQ(e.pointer(), "/header/gains");
   EXPECT_NE(e.message().find("\"source\":\"tuned\""), std::string::npos) << e.message();
   EXPECT_NE(e.message().find("`run` flies the tuned gains"), std::string::npos) << e.message();
   // The label alone does not make them equal: the hashes differ.
   o.identity.gains_source = "tuned";
-  EXPECT_EQ(input_error([&] { run_campaign(design_, *design_.campaign, o); }).pointer(),
+  EXPECT_EQ(input_error([&] { fly_folder(design_, *design_.campaign, o); }).pointer(),
             "/header/gains");
   EXPECT_EQ(file("g", "runs.jsonl"), text.substr(0, cut)) << "the log was left as it was";
   // With its own gains it continues to the uninterrupted bytes.
-  run_campaign(tuned, *tuned.campaign, o);
+  fly_folder(tuned, *tuned.campaign, o);
   EXPECT_EQ(file("g", "runs.jsonl"), text);
 }
 
@@ -345,14 +386,14 @@ TEST_F(CampaignRunner, MergeNamesTheShardAndTheFieldThatDiffer) {
   CampaignSpec other = *design_.campaign;
   other.seed += 1;
   design::InputError e =
-      input_error([&] { merge_campaigns(dirs, (dir_ / "x").string(), design_, other); });
+      input_error([&] { merge_folders(dirs, (dir_ / "x").string(), design_, other); });
   EXPECT_EQ(e.file(), (dir_ / "m0" / "runs.jsonl").string());
   EXPECT_EQ(e.pointer(), "/header/seed");
   EXPECT_NE(e.message().find("the campaign merged has 20261213"), std::string::npos) << e.message();
-  MergeOptions tuned;
-  tuned.identity.gains_source = "tuned";
+  CampaignIdentity tuned;
+  tuned.gains_source = "tuned";
   e = input_error(
-      [&] { merge_campaigns(dirs, (dir_ / "x").string(), design_, *design_.campaign, tuned); });
+      [&] { merge_folders(dirs, (dir_ / "x").string(), design_, *design_.campaign, tuned); });
   EXPECT_EQ(e.pointer(), "/header/gains");
   // Shard 1's run 3 renumbered 2 (shard 0's): not one of its runs.
   std::string text = file("m1", "runs.jsonl");
@@ -363,7 +404,7 @@ TEST_F(CampaignRunner, MergeNamesTheShardAndTheFieldThatDiffer) {
   text.replace(run_at, 7, "\"run\":2");
   std::ofstream(dir_ / "m1" / "runs.jsonl", std::ios::binary | std::ios::trunc) << text;
   e = input_error(
-      [&] { merge_campaigns(dirs, (dir_ / "x").string(), design_, *design_.campaign); });
+      [&] { merge_folders(dirs, (dir_ / "x").string(), design_, *design_.campaign); });
   EXPECT_EQ(e.file(), (dir_ / "m1" / "runs.jsonl").string());
   EXPECT_EQ(e.pointer(), "/run");
   EXPECT_EQ(e.message(), "line 3: run 2 is not one of shard 1/2's runs (i mod 2 = 1, i < 8)");
@@ -419,7 +460,7 @@ TEST_F(CampaignRunner, ReplayedRunReproducesItsLine) {
   std::getline(in, line);  // header
   for (long k = 0; k < 3; ++k) {
     std::getline(in, line);
-    EXPECT_EQ(fly_run(design_, *design_.campaign, k).dump(), line) << k;
+    EXPECT_EQ(replayed_line(design_, *design_.campaign, k), line) << k;
   }
 }
 

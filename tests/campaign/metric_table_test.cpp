@@ -12,10 +12,13 @@
 #include <string>
 #include <vector>
 
+#include "l1andi/app/campaign_flyer.hpp"
 #include "l1andi/app/scenario_run.hpp"
 #include "l1andi/campaign/campaign.hpp"
 #include "l1andi/core/error.hpp"
+#include "l1andi/design/campaign_settings.hpp"
 #include "l1andi/design/json_input.hpp"
+#include "l1andi/report/campaign_json.hpp"
 #include "l1andi/report/simulation_results.hpp"
 
 namespace l1andi {
@@ -50,9 +53,16 @@ design::Design short_design() {
   return design::read_design_document(doc, "short.json");
 }
 
-TEST(MetricTable, NamesAreExactlyTheMetricLeavesOfACampaignRun) {
+// Run 0 of the design's campaign, as its line of runs.jsonl.
+nlohmann::json campaign_line(const design::Design& d) {
+  const app::DesignCaseFlyer flyer(d, *d.campaign);
+  return report::run_record_json(
+      campaign::fly_run(flyer, design::campaign_settings(d, *d.campaign), 0));
+}
+
+TEST(MetricTable, NamesAreExactlyTheMetricLeavesOfSimulateAndOfACampaignRun) {
   const design::Design d = short_design();
-  const nlohmann::json line = campaign::fly_run(d, *d.campaign, 0);
+  const nlohmann::json line = campaign_line(d);
   const std::vector<std::string>& names = sim::metric_names();
   const std::set<std::string> table(names.begin(), names.end());
   EXPECT_EQ(table.size(), names.size()) << "a name appears twice in the table";
@@ -63,6 +73,15 @@ TEST(MetricTable, NamesAreExactlyTheMetricLeavesOfACampaignRun) {
     leaves(r.at("metrics"), "", out);
     EXPECT_EQ(out, table) << r.at("controller");
   }
+  // simulate's metrics (report::scenario_run_json) are the table but the campaign's quotient.
+  const app::PreparedDesign p = app::prepare(d);
+  const app::ScenarioRun run = app::run_scenario(
+      d, p, design::find_scenario(d, d.campaign->scenario), control::ControllerKind::ndi, {},
+      false);
+  std::set<std::string> simulated;
+  leaves(report::scenario_run_json(run).at("metrics"), "", simulated);
+  simulated.insert("/prediction_error_over_bound35");
+  EXPECT_EQ(simulated, table);
 }
 
 TEST(MetricTable, TypedValuesAreTheValuesOfTheOutput) {
@@ -98,7 +117,7 @@ TEST(MetricTable, TypedValuesAreTheValuesOfTheOutput) {
     EXPECT_GE(defined, 20) << "most metrics are defined in a flown run";
   }
   // The campaign's quotient is the quotient of the leaves it sits beside.
-  const nlohmann::json line = campaign::fly_run(d, *d.campaign, 0);
+  const nlohmann::json line = campaign_line(d);
   for (const nlohmann::json& r : line.at("results")) {
     const nlohmann::json& m = r.at("metrics");
     if (m.at("bound35").is_null()) {

@@ -7,14 +7,14 @@
 #include <string>
 
 #include "fuzz_support.hpp"
-#include "l1andi/campaign/run_log.hpp"
+#include "l1andi/report/run_log.hpp"
 #include "l1andi/design/json_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace l1andi;
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    const campaign::RunLog log = campaign::parse_run_log(text, "runs.jsonl");
+    const report::RunLog log = report::parse_run_log(text, "runs.jsonl");
     fuzz::check(log.good_bytes <= text.size(), "accepted bytes within the file");
     fuzz::check(log.good_bytes > 0 && text[log.good_bytes - 1] == '\n',
                 "accepted bytes end with a newline");

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "l1andi/airframe/trim.hpp"
-#include "l1andi/campaign/run_log.hpp"
+#include "l1andi/report/run_log.hpp"
 #include "l1andi/core/error.hpp"
 #include "l1andi/design/design_file.hpp"
 #include "l1andi/design/json_input.hpp"
@@ -233,7 +233,7 @@ const std::string kRun0 =
     "{\"x\":1.5}},\"requirements\":{\"R1\":true}}]}\n";
 
 TEST(CampaignLog, AWellFormedLogIsReadWithItsRunIndices) {
-  const campaign::RunLog log = campaign::parse_run_log(kHeader + kRun0, "runs.jsonl");
+  const report::RunLog log = report::parse_run_log(kHeader + kRun0, "runs.jsonl");
   EXPECT_EQ(log.header.at("runs"), 2);
   ASSERT_EQ(log.runs.size(), 1u);
   EXPECT_EQ(log.run_index.at(0), 0);
@@ -242,7 +242,7 @@ TEST(CampaignLog, AWellFormedLogIsReadWithItsRunIndices) {
 
 TEST(CampaignLog, ATornLastLineIsDropped) {
   const std::string text = kHeader + kRun0 + "{\"run\":1,\"res";
-  const campaign::RunLog log = campaign::parse_run_log(text, "runs.jsonl");
+  const report::RunLog log = report::parse_run_log(text, "runs.jsonl");
   EXPECT_EQ(log.runs.size(), 1u);
   EXPECT_EQ(log.good_bytes, kHeader.size() + kRun0.size());
 }
@@ -276,7 +276,7 @@ TEST(CampaignLog, ACompleteLineOfTheWrongShapeIsBadInputNamingLineAndPointer) {
   };
   for (const BadLine& c : cases) {
     const design::InputError e = catch_input_error(
-        [&] { (void)campaign::parse_run_log(kHeader + c.line + "\n", "runs.jsonl"); });
+        [&] { (void)report::parse_run_log(kHeader + c.line + "\n", "runs.jsonl"); });
     EXPECT_EQ(e.file(), "runs.jsonl") << c.line;
     EXPECT_EQ(e.pointer(), c.pointer) << c.line;
     EXPECT_TRUE(contains(e.message(), c.message)) << c.line << " -> " << e.what();
@@ -285,10 +285,10 @@ TEST(CampaignLog, ACompleteLineOfTheWrongShapeIsBadInputNamingLineAndPointer) {
 
 TEST(CampaignLog, ALogWithoutHeaderIsRefused) {
   EXPECT_TRUE(contains(
-      catch_input_error([] { (void)campaign::parse_run_log("", "r.jsonl"); }).message(),
+      catch_input_error([] { (void)report::parse_run_log("", "r.jsonl"); }).message(),
       "no campaign header"));
   EXPECT_TRUE(contains(
-      catch_input_error([] { (void)campaign::parse_run_log("5\n", "r.jsonl"); }).message(),
+      catch_input_error([] { (void)report::parse_run_log("5\n", "r.jsonl"); }).message(),
       "line 1 is not a campaign header"));
 }
 

@@ -23,12 +23,9 @@ const std::vector<std::string> kOrder = {"core",   "lti",      "airframe", "cont
                                          "report", "job",      "cli"};
 const std::set<std::string> kJsonModules = {"design", "report", "cli"};
 
-// What remains of the campaign runner's and the main job's use of JSON as their data model: the
-// runner flies scenarios through app, serialises metrics through report and reads the design's
-// typed campaign section; the job assembles its report as JSON.
-const std::set<std::pair<std::string, std::string>> kKnownViolations = {
-    {"campaign", "app"}, {"campaign", "design"}, {"campaign", "report"},
-    {"campaign", "nlohmann"}, {"job", "nlohmann"}};
+// What remains of the main job's use of JSON as its data model: the job assembles its report as
+// JSON.
+const std::set<std::pair<std::string, std::string>> kKnownViolations = {{"job", "nlohmann"}};
 
 int rank_of(const std::string& m) {
   const auto it = std::find(kOrder.begin(), kOrder.end(), m);

@@ -1,5 +1,6 @@
 #pragma once
-// Reading a campaign log (runs.jsonl) back, for --resume, merge and the statistics. The log is
+// Reading a campaign log (runs.jsonl) back, for --resume, merge and the statistics (the records
+// come back typed: campaign/results.hpp). The log is
 // outside data: a user may hand any file to `merge`, and a killed campaign leaves a torn line.
 // So every line is checked for the structure the statistics rely on before it is used:
 //   line 1   {"header": {...}}                                   (compared by the caller)
@@ -18,7 +19,9 @@
 #include <string>
 #include <vector>
 
-namespace l1andi::campaign {
+#include "l1andi/campaign/results.hpp"
+
+namespace l1andi::report {
 
 struct RunLog {
   nlohmann::json header;          ///< the value of line 1's "header"
@@ -50,6 +53,8 @@ class RunLogReader {
   /// design::InputError) and as text into `text`; false at the end of the log (end of file, a
   /// torn last line, or a line that is not JSON).
   bool next(nlohmann::json& run, std::string& text);
+  /// The same, read into a typed record (run_record_from_json, campaign_json.hpp).
+  bool next(campaign::RunRecord& run, std::string& text);
   /// Length of the log up to the end of the last accepted line (where a torn tail starts).
   std::uintmax_t good_bytes() const { return good_bytes_; }
   /// The number of the last line read (1: the header), for messages.
@@ -77,4 +82,4 @@ class RunLogReader {
 /// messages. Throws as RunLogReader.
 RunLog parse_run_log(const std::string& text, const std::string& name);
 
-}  // namespace l1andi::campaign
+}  // namespace l1andi::report

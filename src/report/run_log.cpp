@@ -1,4 +1,4 @@
-#include "l1andi/campaign/run_log.hpp"
+#include "l1andi/report/run_log.hpp"
 
 #include <cerrno>
 #include <cstring>
@@ -10,8 +10,9 @@
 #include "l1andi/control/rate_controller.hpp"
 #include "l1andi/core/error.hpp"
 #include "l1andi/design/json_input.hpp"
+#include "l1andi/report/campaign_json.hpp"
 
-namespace l1andi::campaign {
+namespace l1andi::report {
 namespace {
 
 // A campaign log grows by ~2 KiB per run and controller: 1 GiB holds ~100 000 five-controller
@@ -152,6 +153,13 @@ bool RunLogReader::next(nlohmann::json& run, std::string& text) {
   return true;
 }
 
+bool RunLogReader::next(campaign::RunRecord& run, std::string& text) {
+  nlohmann::json j;
+  if (!next(j, text)) return false;
+  run = run_record_from_json(j);
+  return true;
+}
+
 RunLog parse_run_log(const std::string& text, const std::string& name) {
   RunLogReader reader = RunLogReader::from_text(text, name);
   RunLog out;
@@ -166,4 +174,4 @@ RunLog parse_run_log(const std::string& text, const std::string& name) {
   return out;
 }
 
-}  // namespace l1andi::campaign
+}  // namespace l1andi::report
