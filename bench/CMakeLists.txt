@@ -18,7 +18,7 @@ target_compile_definitions(l1andi_tune_bench PRIVATE L1ANDI_SOURCE_DIR="${PROJEC
 target_compile_options(l1andi_tune_bench PRIVATE ${L1ANDI_JSON_WARNING_FIXES})
 
 add_executable(l1andi_campaign_bench campaign_bench.cpp)
-target_link_libraries(l1andi_campaign_bench PRIVATE l1andi_campaign benchmark::benchmark)
+target_link_libraries(l1andi_campaign_bench PRIVATE l1andi_report benchmark::benchmark)
 target_compile_definitions(l1andi_campaign_bench PRIVATE L1ANDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 l1andi_lto_link(l1andi_campaign_bench)
 target_compile_options(l1andi_campaign_bench PRIVATE ${L1ANDI_JSON_WARNING_FIXES})

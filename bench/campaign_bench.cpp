@@ -17,8 +17,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "l1andi/app/campaign_flyer.hpp"
 #include "l1andi/app/scenario_run.hpp"
 #include "l1andi/campaign/campaign.hpp"
+#include "l1andi/core/sha256.hpp"
+#include "l1andi/design/campaign_settings.hpp"
+#include "l1andi/report/campaign_folder.hpp"
+#include "l1andi/report/campaign_json.hpp"
 
 namespace {
 
@@ -36,6 +41,20 @@ campaign::CampaignSpec l1andi_only(long runs) {
   c.controllers = {control::ControllerKind::l1andi};
   c.runs = runs;
   return c;
+}
+
+// The campaign c of the shipped design flown into `dir` as `l1andi campaign` flies it.
+nlohmann::json fly_campaign(const campaign::CampaignSpec& c, const std::string& dir, int threads) {
+  const campaign::CampaignSettings s = design::campaign_settings(shipped(), c);
+  const app::DesignCaseFlyer flyer(shipped(), c);
+  report::FolderOptions o;
+  o.out_dir = dir;
+  o.threads = threads;
+  return report::fly_campaign_folder(
+      flyer, s,
+      campaign::campaign_header(s, sha256_hex(shipped().document.dump()),
+                                shipped().rate_controller),
+      o);
 }
 
 void BM_SingleClosedLoopRun(benchmark::State& state) {
@@ -58,10 +77,7 @@ void BM_Campaign(benchmark::State& state) {
                                                     std::to_string(threads));
   for (auto _ : state) {
     fs::remove_all(dir);
-    campaign::CampaignOptions o;
-    o.out_dir = dir.string();
-    o.threads = threads;
-    benchmark::DoNotOptimize(campaign::run_campaign(shipped(), l1andi_only(runs), o));
+    benchmark::DoNotOptimize(fly_campaign(l1andi_only(runs), dir.string(), threads));
   }
   fs::remove_all(dir);
   state.counters["runs_per_s_per_core"] = benchmark::Counter(
@@ -82,10 +98,7 @@ std::string synthetic_log(long runs) {
     fs::remove_all(dir);
     campaign::CampaignSpec c = *shipped().campaign;
     c.runs = 3;
-    campaign::CampaignOptions o;
-    o.out_dir = dir.string();
-    o.threads = 2;
-    (void)campaign::run_campaign(shipped(), c, o);
+    (void)fly_campaign(c, dir.string(), 2);
     std::ifstream in(dir / "runs.jsonl");
     std::vector<std::string> lines;
     for (std::string line; std::getline(in, line);) lines.push_back(line);
@@ -109,11 +122,14 @@ void BM_SummaryPeakHeap(benchmark::State& state) {
   const std::string path = synthetic_log(runs);
   campaign::CampaignSpec c = *shipped().campaign;
   c.runs = runs;
+  const campaign::CampaignSettings s = design::campaign_settings(shipped(), c);
   long long peak = 0;
   for (auto _ : state) {
     const long long before = g_live_bytes.load();
     g_peak_bytes.store(before);
-    benchmark::DoNotOptimize(campaign::summarise(path, shipped(), c));
+    report::JsonlRunReader log(path);
+    benchmark::DoNotOptimize(
+        campaign::summarise(log, s, {}, fs::path(path).parent_path().string()).runs);
     peak = g_peak_bytes.load() - before;
   }
   fs::remove(path);

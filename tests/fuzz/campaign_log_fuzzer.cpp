@@ -7,6 +7,7 @@
 #include <string>
 
 #include "fuzz_support.hpp"
+#include "l1andi/report/campaign_json.hpp"
 #include "l1andi/report/run_log.hpp"
 #include "l1andi/design/json_input.hpp"
 
@@ -30,6 +31,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           for (const auto& [id, v] : r.at("requirements").items()) (void)v.get<bool>();
         }
       }
+      // The typed record the summary reads, and its line again: must not throw either.
+      (void)report::run_record_json(report::run_record_from_json(j)).dump();
     }
   } catch (const design::InputError&) {
   }
