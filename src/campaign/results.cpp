@@ -30,8 +30,8 @@ const char* to_string(RunStatus s) {
 }
 
 std::optional<RunStatus> run_status(const std::string& name) {
-  for (RunStatus s : {RunStatus::ok, RunStatus::saturated, RunStatus::unstable,
-                      RunStatus::diverged, RunStatus::trim_failed}) {
+  for (RunStatus s : {RunStatus::ok, RunStatus::saturated, RunStatus::unstable, RunStatus::diverged,
+                      RunStatus::trim_failed}) {
     if (name == to_string(s)) return s;
   }
   return std::nullopt;

@@ -159,7 +159,6 @@ class WorstRuns {
   std::vector<std::pair<double, long>> list_;
 };
 
-
 }  // namespace
 
 RunRecord fly_run(const CaseFlyer& flyer, const CampaignSettings& s, long run) {
@@ -204,11 +203,10 @@ std::vector<DispersionRow> dispersion_table(const CampaignSettings& s) {
   std::vector<DispersionRow> table;
   for (int k = 0; k < kParameters; ++k) {
     const auto& dist = s.spec.dispersions.of[static_cast<std::size_t>(k)];
-    table.push_back({parameter_name(static_cast<Parameter>(k)),
-                     parameter_unit(static_cast<Parameter>(k)),
-                     s.nominal[static_cast<std::size_t>(k)],
-                     dist ? dist->describe() : std::string("nominal"),
-                     dist ? dist->source : std::string("the design")});
+    table.push_back(
+        {parameter_name(static_cast<Parameter>(k)), parameter_unit(static_cast<Parameter>(k)),
+         s.nominal[static_cast<std::size_t>(k)], dist ? dist->describe() : std::string("nominal"),
+         dist ? dist->source : std::string("the design")});
   }
   return table;
 }
@@ -323,8 +321,8 @@ void run_campaign(const CaseFlyer& flyer, const CampaignSettings& s, const Runne
   sink.finish();
 }
 
-CampaignSummary summarise(RunSource& runs, const CampaignSettings& s,
-                          const CampaignHeader& logged, const std::string& spill_dir) {
+CampaignSummary summarise(RunSource& runs, const CampaignSettings& s, const CampaignHeader& logged,
+                          const std::string& spill_dir) {
   // One streaming pass over the records (one in memory at a time) counts statuses and
   // requirement passes, keeps the worst runs, and spills the metric values; the statistics then
   // replay the spilled values. Memory: O(metrics × controllers + worst runs), not O(runs).
@@ -347,8 +345,8 @@ CampaignSummary summarise(RunSource& runs, const CampaignSettings& s,
   while (runs.next(record)) {
     const long run = record.run;
     if (run <= previous) {
-      throw Error("summary", runs.name() + ": runs are not in increasing order at run " +
-                                 std::to_string(run));
+      throw Error("summary",
+                  runs.name() + ": runs are not in increasing order at run " + std::to_string(run));
     }
     previous = run;
     ++count;
@@ -398,8 +396,8 @@ CampaignSummary summarise(RunSource& runs, const CampaignSettings& s,
     cs.status_counts = pc.status;
     for (std::size_t m = 0; m < pc.series.size(); ++m) {
       if (pc.series[m] < 0) continue;
-      cs.metrics.push_back({sim::metric_fields()[m].name,
-                            stats.result(static_cast<std::size_t>(pc.series[m]))});
+      cs.metrics.push_back(
+          {sim::metric_fields()[m].name, stats.result(static_cast<std::size_t>(pc.series[m]))});
     }
     out.per_controller.push_back(std::move(cs));
   }

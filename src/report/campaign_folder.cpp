@@ -103,8 +103,8 @@ nlohmann::json fly_campaign_folder(const campaign::CaseFlyer& flyer,
   if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count) {
     throw design::InputError("--shard", "", "expected K/N with 0 <= K < N");
   }
-  const FolderLock folder_lock(o.out_dir);           // creates the folder; one process per folder
-  campaign::check_spill_location(o.out_dir);          // before the work, not after it
+  const FolderLock folder_lock(o.out_dir);    // creates the folder; one process per folder
+  campaign::check_spill_location(o.out_dir);  // before the work, not after it
   check_output_file((fs::path(o.out_dir) / "summary.json").string());  // e.g. not a folder
   const std::string path = (fs::path(o.out_dir) / "runs.jsonl").string();
   campaign::CampaignHeader typed = campaign_header;

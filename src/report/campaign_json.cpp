@@ -103,8 +103,7 @@ campaign::RunRecord run_record_from_json(const nlohmann::json& line) {
       campaign::MetricValues values;
       for (const sim::MetricField& f : sim::metric_fields()) {
         const nlohmann::json::json_pointer ptr(f.name);
-        values.push_back(m.contains(ptr) && m.at(ptr).is_number() ? m.at(ptr).get<double>()
-                                                                  : kNaN);
+        values.push_back(m.contains(ptr) && m.at(ptr).is_number() ? m.at(ptr).get<double>() : kNaN);
       }
       c.metrics = std::move(values);
     }
@@ -188,17 +187,16 @@ nlohmann::json campaign_summary_json(const campaign::CampaignSummary& s) {
                             {"verdict", v.verdict},
                             {"worst_runs", worst}});
   }
-  nlohmann::json summary = {
-      {"runs", s.runs},
-      {"campaign_runs", s.campaign_runs},
-      {"partial", s.partial},
-      {"seed", s.seed},
-      {"scenario", s.scenario},
-      {"design_sha256", s.design_sha256},
-      {"gains", {{"source", s.gains_source}, {"hash", s.gains_hash}}},
-      {"dispersions", table},
-      {"per_controller", per_controller},
-      {"requirements", requirements}};
+  nlohmann::json summary = {{"runs", s.runs},
+                            {"campaign_runs", s.campaign_runs},
+                            {"partial", s.partial},
+                            {"seed", s.seed},
+                            {"scenario", s.scenario},
+                            {"design_sha256", s.design_sha256},
+                            {"gains", {{"source", s.gains_source}, {"hash", s.gains_hash}}},
+                            {"dispersions", table},
+                            {"per_controller", per_controller},
+                            {"requirements", requirements}};
   if (!s.shard.empty()) summary["shard"] = s.shard;
   return summary;
 }

@@ -266,8 +266,8 @@ RunRecord full_record() {
   r.trim = "converged_inaccurate";
   const RunStatus statuses[] = {RunStatus::ok, RunStatus::saturated, RunStatus::unstable,
                                 RunStatus::diverged};
-  const ControllerKind kinds[] = {ControllerKind::l1andi, ControllerKind::ndi,
-                                  ControllerKind::andi, ControllerKind::mrac};
+  const ControllerKind kinds[] = {ControllerKind::l1andi, ControllerKind::ndi, ControllerKind::andi,
+                                  ControllerKind::mrac};
   for (int i = 0; i < 4; ++i) {
     ControllerResult c;
     c.controller = kinds[i];
@@ -309,7 +309,8 @@ TEST(CampaignJsonl, ARecordWrittenAndReadBackIsTheSameRecord) {
   EXPECT_EQ(report::run_record_json(back).dump(), line);
   // NaN is null on the line, a status by its name, a trim failure without metrics.
   const nlohmann::json j = nlohmann::json::parse(line);
-  EXPECT_TRUE(j.at("results").at(0).at("metrics").at("p").at("peak_abs_error_after_event").is_null());
+  EXPECT_TRUE(
+      j.at("results").at(0).at("metrics").at("p").at("peak_abs_error_after_event").is_null());
   EXPECT_EQ(j.at("results").at(2).at("status"), "unstable");
   EXPECT_EQ(j.at("results").at(3).at("status"), "diverged");
   EXPECT_FALSE(j.at("results").at(4).contains("metrics"));
@@ -325,8 +326,9 @@ TEST(CampaignJsonl, ARecordWithoutCaseOrTrimStaysWithout) {
   c.status = RunStatus::ok;
   r.results.push_back(c);
   const std::string line = report::run_record_json(r).dump();
-  EXPECT_EQ(line, "{\"results\":[{\"controller\":\"ndi\",\"reason\":\"\",\"status\":\"ok\"}],"
-                  "\"run\":0}");
+  EXPECT_EQ(line,
+            "{\"results\":[{\"controller\":\"ndi\",\"reason\":\"\",\"status\":\"ok\"}],"
+            "\"run\":0}");
   expect_same(r, read_back(line));
 }
 

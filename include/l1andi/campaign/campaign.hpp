@@ -130,8 +130,8 @@ void run_campaign(const CaseFlyer& flyer, const CampaignSettings& s, const Runne
 /// one shard's log of several and for fewer runs than the campaign), the design's SHA-256 and the
 /// flown gains (from `logged`, the log's header), seed and scenario. The values spill to
 /// spill_directory(spill_dir). Throws Error("summary", …) naming the log for runs out of order.
-CampaignSummary summarise(RunSource& runs, const CampaignSettings& s,
-                          const CampaignHeader& logged, const std::string& spill_dir);
+CampaignSummary summarise(RunSource& runs, const CampaignSettings& s, const CampaignHeader& logged,
+                          const std::string& spill_dir);
 
 /// The header of this campaign without a shard (what resume and merge compare).
 /// `design_sha256`: of the resolved design document; `gains`: the flown gains.

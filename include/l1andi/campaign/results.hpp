@@ -146,7 +146,7 @@ struct CampaignSummary {
   bool partial = false;    ///< one shard's log, or fewer runs than the campaign has
   std::uint64_t seed = 0;
   std::string scenario;
-  std::string design_sha256;        ///< from the log's header
+  std::string design_sha256;             ///< from the log's header
   std::string gains_source, gains_hash;  ///< from the log's header
   std::vector<DispersionRow> dispersions;
   std::vector<ControllerSummary> per_controller;  ///< the campaign's controllers, in order

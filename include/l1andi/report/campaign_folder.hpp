@@ -71,8 +71,7 @@ struct FolderOptions {
 /// Error("output", …) naming the file, the operation and strerror.
 nlohmann::json fly_campaign_folder(const campaign::CaseFlyer& flyer,
                                    const campaign::CampaignSettings& s,
-                                   const campaign::CampaignHeader& header,
-                                   const FolderOptions& o);
+                                   const campaign::CampaignHeader& header, const FolderOptions& o);
 
 struct MergeOptions {
   /// Merge what there is: missing shards, incomplete shards and corrupt lines are left out
@@ -89,7 +88,6 @@ struct MergeOptions {
 /// missing shard, an incomplete shard or a corrupt line.
 nlohmann::json merge_campaigns(const std::vector<std::string>& dirs, const std::string& out_dir,
                                const campaign::CampaignSettings& s,
-                               const campaign::CampaignHeader& header,
-                               const MergeOptions& m = {});
+                               const campaign::CampaignHeader& header, const MergeOptions& m = {});
 
 }  // namespace l1andi::report
