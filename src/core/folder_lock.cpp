@@ -101,4 +101,20 @@ void FolderLock::release() {
   created_.clear();
 }
 
+void refuse_if_locked(const std::string& folder, const std::string& purpose) {
+  const std::string path = (std::filesystem::path(folder) / ".lock").string();
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return;  // no lock file (no holder), or none that can be read: nothing to refuse
+  int rc = 0;
+  while ((rc = ::flock(fd, LOCK_SH | LOCK_NB)) != 0 && errno == EINTR) {
+  }
+  const int e = rc != 0 ? errno : 0;
+  const std::string pid = holder_pid(fd);
+  ::close(fd);  // releases the shared lock, if taken
+  if (e == EWOULDBLOCK) {
+    throw Error("output", folder + ": in use by another l1andi process (PID " + pid +
+                              ", lock file " + path + "): " + purpose);
+  }
+}
+
 }  // namespace l1andi

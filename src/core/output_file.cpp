@@ -411,9 +411,19 @@ int flush_stdout() {
 }
 
 void handle_interrupts(const char* program) {
+  // Only the signals not ignored at the start are blocked and waited for: Linux keeps a blocked
+  // signal pending even when its action is to ignore it, so blocking one that nohup (or a shell's
+  // disown) ignores would make sigwait receive it and end the program.
   sigset_t set;
   sigemptyset(&set);
-  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&set, sig);
+  int handled = 0;
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction current {};
+    if (sigaction(sig, nullptr, &current) == 0 && current.sa_handler == SIG_IGN) continue;
+    sigaddset(&set, sig);
+    ++handled;
+  }
+  if (handled == 0) return;
   if (pthread_sigmask(SIG_BLOCK, &set, nullptr) != 0) return;
   const std::string prog = program;
   try {

@@ -57,11 +57,11 @@ TuningSetup tuning_setup(const Design& d) {
   spec.lambda_min = t.value("lambda_min", std::min(1.0, d.rate_controller.lambda_box.lower(0)));
   if (!t.contains("lambda_min") && !(spec.lambda_min >= tune::kMinLambdaMin)) {
     // The schema's limit of /tuning/lambda_min, for its default.
-    throw InputError(file, "/controller/rate/lambda_box/0",
-                     "the tuning's lambda_min defaults to this lower bound, " +
-                         std::to_string(spec.lambda_min) + ", below the smallest " +
-                         std::to_string(tune::kMinLambdaMin) +
-                         " the L1 analysis takes (give /tuning/lambda_min)");
+    std::ostringstream os;
+    os << "the tuning's lambda_min defaults to this lower bound, " << spec.lambda_min
+       << ", below the smallest " << tune::kMinLambdaMin
+       << " the L1 analysis takes (give /tuning/lambda_min)";
+    throw InputError(file, "/controller/rate/lambda_box/0", os.str());
   }
   spec.condition_margin = t.value("condition_margin", spec.condition_margin);
   spec.filter_bandwidth_fraction =

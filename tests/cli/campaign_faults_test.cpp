@@ -114,12 +114,38 @@ TEST_F(CampaignFaults, AFolderInUseIsRefusedNamingTheHoldersPid) {
       dir.string(), "", busy);
   expect_bad_input(run("run " + quote(kCruise) + " --skip-tune --runs 3 -o " + quote(dir.string())),
                    dir.string(), "", busy);
+  // A shard folder still being written is not read by merge (it would read a torn log).
+  const fs::path merged = dir_ / "merged";
+  expect_bad_input(
+      run("merge " + quote(kCruise) + " " + quote(dir.string()) + " -o " + quote(merged.string())),
+      dir.string(), "", busy);
+  EXPECT_FALSE(fs::exists(merged));
   EXPECT_EQ(slurp(dir / "runs.jsonl"), log);
   EXPECT_EQ(slurp(dir / "summary.json"), summary);
   ::close(fd);
   // Released: the folder is usable again.
   EXPECT_EQ(run(campaign(dir) + " --resume").exit_code, 1);
   EXPECT_EQ(slurp(dir / "runs.jsonl"), log);
+}
+
+// The verdict line names requirement ids from the design: an ESC sequence and a right-to-left
+// override in an id reach the terminal inert (\x1b, \u202e), not raw.
+TEST_F(CampaignFaults, TheVerdictLineIsInert) {
+  const fs::path dir = dir_ / "v";
+  const RunResult r = run(
+      "campaign " + quote(kCruise) +
+      " --controller l1andi --runs 4"
+      " --set /scenarios/cg_shift_wings_level/duration_s=3"
+      " --set /scenarios/cg_shift_wings_level/cg_shift/time_s=1.5"
+      " --set '/campaign/dispersions/shift_time_s={\"uniform\":{\"min\":1,\"max\":2}}'"
+      " --set '/campaign/requirements=[{\"id\":\"R\\u001b[31m\\u202eX\","
+      "\"metric\":\"/p/peak_abs_error_after_event\",\"max\":0,"
+      "\"probability\":0.99,\"confidence\":0.95}]' -o " +
+      quote(dir.string()));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(r.err.find('\x1b'), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("\u202e"), std::string::npos) << r.err;  // the raw bytes E2 80 AE
+  EXPECT_NE(r.err.find("R\\x1b[31m\\u202eX (l1andi)"), std::string::npos) << r.err;
 }
 
 // TMPDIR is honoured and checked before any run is flown: an unusable one is exit 2 at once,

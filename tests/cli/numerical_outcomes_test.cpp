@@ -198,16 +198,18 @@ TEST_F(NumericalOutcomes, RunSizesBeyondTheLimitsAreBadInputBeforeAnyWork) {
   const std::string sim = "simulate " + quote(kCruise) +
                           " --scenario cg_shift_wings_level --controller ndi -o " +
                           quote(out.string()) + " --set /scenarios/cg_shift_wings_level/";
-  expect_bad_input(run(sim + "duration_s=1e300"), kCruise,
-                   "/scenarios/cg_shift_wings_level/duration_s", "less than or equal to 3600");
-  expect_bad_input(run(sim + "duration_s=20 --set /controller/rate/sample_time_s=1e-9"), kCruise,
-                   "/controller/rate/sample_time_s", "greater than or equal to 0.00001");
+  // The values come from --set: the messages name the override, not the design file.
+  expect_bad_input(run(sim + "duration_s=1e300"), "--set /scenarios/cg_shift_wings_level/duration_s",
+                   "", "expected a number in (0, 3600], found 1e+300");
+  expect_bad_input(run(sim + "duration_s=20 --set /controller/rate/sample_time_s=1e-9"),
+                   "--set /controller/rate/sample_time_s", "",
+                   "expected a number >= 1e-05, found 1e-09");
   expect_bad_input(
-      run(sim + "duration_s=3600 --set /scenarios/cg_shift_wings_level/plant_step_s=1e-4"), kCruise,
-      "/scenarios/cg_shift_wings_level/duration_s",
+      run(sim + "duration_s=3600 --set /scenarios/cg_shift_wings_level/plant_step_s=1e-4"),
+      "--set /scenarios/cg_shift_wings_level/duration_s", "",
       "is 3.6e+07 plant steps, more than the limit of 20000000 per run");
   expect_bad_input(run(sim + "duration_s=3600 --set /scenarios/cg_shift_wings_level/log_every=1"),
-                   kCruise, "/scenarios/cg_shift_wings_level/log_every",
+                   "--set /scenarios/cg_shift_wings_level/log_every", "",
                    "3600001 samples, more than the limit of 400000 per run (about 200 MB in "
                    "memory): set log_every to at least 10");
   EXPECT_FALSE(fs::exists(out));
@@ -255,11 +257,12 @@ TEST_F(NumericalOutcomes, IntegerOptionsOutOfRangeAreRefusedNotClamped) {
 // certified L1 norm of H1 fails on its near-zero filter pole (exit 3) or takes unbounded time;
 // bad input naming the key.
 TEST_F(NumericalOutcomes, ALambdaMinTheL1AnalysisCannotTakeIsBadInput) {
-  expect_bad_input(run("tune " + quote(kCruise) + " --set /tuning/lambda_min=1e-15"), kCruise,
-                   "/tuning/lambda_min", "greater than or equal to 0.001");
+  expect_bad_input(run("tune " + quote(kCruise) + " --set /tuning/lambda_min=1e-15"),
+                   "--set /tuning/lambda_min", "", "expected a number in [0.001, 1], found 1e-15");
   expect_bad_input(
       run("tune " + quote(kCruise) + " --set '/controller/rate/lambda_box=[1e-15, 1.2]'"), kCruise,
-      "/controller/rate/lambda_box/0", "the tuning's lambda_min defaults to this lower bound");
+      "/controller/rate/lambda_box/0",
+      "the tuning's lambda_min defaults to this lower bound, 1e-15, below the smallest 0.001");
 }
 
 }  // namespace

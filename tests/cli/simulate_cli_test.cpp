@@ -98,7 +98,7 @@ TEST_F(SimulateCli, BadOverrideOfAScenarioIsBadInputWithItsPointer) {
   expect_bad_input(run("simulate " + quote(kCruise) +
                        " --scenario rate_commands --set /scenarios/rate_commands/duration_s=-1"),
                    "--set /scenarios/rate_commands/duration_s", "",
-                   "expected a number > 0, found -1");
+                   "expected a number in (0, 3600], found -1");
 }
 
 TEST_F(SimulateCli, DesignThatDoesNotTrimIsBadInputNamingTheFlightCondition) {

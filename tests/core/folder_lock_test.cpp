@@ -96,5 +96,30 @@ TEST_F(FolderLockTest, AFolderThatCannotBeCreatedIsAnOutputErrorNamingIt) {
   }
 }
 
+// A reader of a folder (merge reading a shard) is refused while a holder writes it, naming the
+// holder's PID, and reads it otherwise: no lock file, a stale one, a released lock. It creates
+// nothing in the folder.
+TEST_F(FolderLockTest, AReaderIsRefusedOnlyWhileAHolderHasTheFolder) {
+  const std::string folder = (dir_ / "shard").string();
+  fs::create_directories(folder);
+  EXPECT_NO_THROW(refuse_if_locked(folder, "wait"));
+  EXPECT_FALSE(fs::exists(dir_ / "shard" / ".lock"));
+  std::ofstream(dir_ / "shard" / ".lock") << "4194999\n";  // stale: no process holds it
+  EXPECT_NO_THROW(refuse_if_locked(folder, "wait"));
+  {
+    const FolderLock held(folder);
+    try {
+      refuse_if_locked(folder, "wait for it to end");
+      ADD_FAILURE() << "a folder held by a FolderLock was not refused";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.subject(), "output");
+      EXPECT_EQ(std::string(e.what()),
+                folder + ": in use by another l1andi process (PID " + std::to_string(::getpid()) +
+                    ", lock file " + held.path() + "): wait for it to end");
+    }
+  }
+  EXPECT_NO_THROW(refuse_if_locked(folder, "wait"));
+}
+
 }  // namespace
 }  // namespace l1andi

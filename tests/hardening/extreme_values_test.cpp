@@ -384,7 +384,13 @@ TEST_P(ExtremeValue, EndsWithAnOutcomeOrAMessageNeverACrash) {
       EXPECT_EQ(r.err.find("internal error"), std::string::npos) << what << "\n" << r.err;
       if (code == 2) {
         EXPECT_EQ(r.out, "") << what;
-        EXPECT_EQ(testing::count_lines(r.err), 1u) << what << "\n" << r.err;
+        // One error line; plausibility warnings (an extreme value is often one) may precede it.
+        std::size_t errors = 0;
+        std::istringstream lines(r.err);
+        for (std::string line; std::getline(lines, line);) {
+          errors += line.rfind("l1andi: warning: ", 0) == 0 ? 0 : 1;
+        }
+        EXPECT_EQ(errors, 1u) << what << "\n" << r.err;
       } else if (code == 0 || code == 1) {
         EXPECT_TRUE(json::accept(r.out)) << "stdout is no JSON document: " << what << "\n"
                                          << r.out.substr(0, 400);

@@ -97,6 +97,7 @@ class InterruptAtRandomPoints : public testing::TempDirTest {
     }
     testing::ChildOptions o;
     o.err = (dir_ / "stderr.txt").string();
+    o.ignore_hangup = ignore_hangup_;
     int watch = -1;
     if (!trigger.empty()) {
       watch = inotify_init1(IN_CLOEXEC | IN_NONBLOCK);
@@ -187,8 +188,8 @@ class InterruptAtRandomPoints : public testing::TempDirTest {
       EXPECT_EQ(r.status.exit_code, reference_exit_) << r.err;
     } else {
       EXPECT_EQ(r.status.exit_code, 128 + r.sent) << r.err;
-      EXPECT_NE(r.err.find(r.sent == SIGINT ? "interrupted by SIGINT" : "interrupted by SIGTERM"),
-                std::string::npos)
+      const char* name = r.sent == SIGINT ? "SIGINT" : r.sent == SIGTERM ? "SIGTERM" : "SIGHUP";
+      EXPECT_NE(r.err.find(std::string("interrupted by ") + name), std::string::npos)
           << r.err;
     }
     for (const auto& e : fs::recursive_directory_iterator(out())) {
@@ -275,6 +276,7 @@ class InterruptAtRandomPoints : public testing::TempDirTest {
   int reference_exit_ = -1;
   std::string reference_err_;
   int interrupted_ = 0, finished_ = 0, before_main_ = 0;
+  bool ignore_hangup_ = false;  ///< start the commands as nohup does
 };
 
 TEST_F(InterruptAtRandomPoints, L1norm) {
@@ -338,6 +340,42 @@ TEST_F(InterruptAtRandomPoints, CampaignResumesToTheSameBytes) {
     EXPECT_TRUE(slurp(out() / "runs.jsonl") == log) << "the resumed log differs";
     EXPECT_TRUE(slurp(out() / "summary.json") == summary) << "the resumed summary differs";
   });
+}
+
+// SIGHUP (the terminal closed) ends a command as SIGINT does, with 129 and no temporaries; a
+// command started with SIGHUP ignored (nohup, a shell's disown) keeps it ignored and completes
+// with the uninterrupted bytes. Blocking an ignored signal for sigwait would queue it (Linux keeps
+// a blocked signal pending even when its action is to ignore it): the program ended with 129
+// under nohup before the handling left ignored signals alone.
+TEST_F(InterruptAtRandomPoints, HangupEndsTheCommandUnlessIgnoredAtStart) {
+  const std::vector<std::string> args = {
+      "campaign",     kCruise,
+      "--runs",       "8",
+      "--threads",    "1",
+      "--controller", "l1andi",
+      "--set",        "/scenarios/cg_shift_wings_level/duration_s=3",
+      "--set",        "/scenarios/cg_shift_wings_level/reference_system=false",
+      "--set",        "/scenarios/cg_shift_wings_level/cg_shift/time_s=1.5",
+      "--set",        "/campaign/dispersions/shift_time_s={\"uniform\":{\"min\":1,\"max\":2}}",
+      "-o",           "OUT"};
+  const std::vector<Output> outs = {{"summary.json"}};
+  reference(args, outs, 0);  // L1-ANDI alone, 8 runs: no verdict FAIL
+  const std::string summary = reference_.at("summary.json");
+
+  fs::remove_all(out());
+  fs::create_directories(out());
+  const Outcome hung = start(args, SIGHUP, 1e-3, "runs.jsonl");  // once main() is running
+  check(hung, outs, {}, true);
+  EXPECT_EQ(hung.status.exit_code, 129) << hung.err;
+
+  ignore_hangup_ = true;
+  fs::remove_all(out());
+  fs::create_directories(out());
+  const Outcome ignored = start(args, SIGHUP, 1e-3, "runs.jsonl");
+  EXPECT_EQ(ignored.sent, SIGHUP);
+  EXPECT_FALSE(ignored.status.signalled);
+  EXPECT_EQ(ignored.status.exit_code, reference_exit_) << ignored.err;
+  EXPECT_TRUE(slurp(out() / "summary.json") == summary) << "the summary differs";
 }
 
 // report.json and report.html: both or neither, and the manifest's entry describes them.

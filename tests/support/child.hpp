@@ -20,6 +20,7 @@ struct ChildOptions {
   std::string err = "/dev/null";  ///< standard error
   long fsize_limit = -1;          ///< RLIMIT_FSIZE in bytes, or -1 for none
   mode_t umask_bits = 022;
+  bool ignore_hangup = false;  ///< start with SIGHUP ignored, as nohup does
 };
 
 struct ChildStatus {
@@ -28,8 +29,8 @@ struct ChildStatus {
   int exit_code = -1;  ///< when not signalled
 };
 
-/// Starts `l1andi ARGS` and returns its PID. SIGINT and SIGTERM have their default actions and
-/// are unblocked in the child, whatever the test runner's are.
+/// Starts `l1andi ARGS` and returns its PID. SIGINT, SIGTERM and SIGHUP (unless ignore_hangup)
+/// have their default actions and are unblocked in the child, whatever the test runner's are.
 inline pid_t start_cli(const std::vector<std::string>& args, const ChildOptions& o = {}) {
   std::vector<std::string> a = {L1ANDI_CLI_PATH};
   a.insert(a.end(), args.begin(), args.end());
@@ -49,6 +50,7 @@ inline pid_t start_cli(const std::vector<std::string>& args, const ChildOptions&
   sigprocmask(SIG_SETMASK, &none, nullptr);
   signal(SIGINT, SIG_DFL);
   signal(SIGTERM, SIG_DFL);
+  signal(SIGHUP, o.ignore_hangup ? SIG_IGN : SIG_DFL);
   if (o.fsize_limit >= 0) {
     signal(SIGXFSZ, SIG_IGN);  // inherited by exec: write() fails with EFBIG instead
     const rlimit lim{static_cast<rlim_t>(o.fsize_limit), static_cast<rlim_t>(o.fsize_limit)};

@@ -38,4 +38,11 @@ class FolderLock {
   std::vector<std::string> created_;  ///< folders this lock created, leaf first
 };
 
+/// For a folder about to be read that another job may still be writing (merge reads shard
+/// folders): throws Error("output", "FOLDER: in use by another l1andi process (PID n, …)") when a
+/// FolderLock holds it at this moment, else returns. It takes no lock and creates nothing, so a
+/// read-only folder can be read; a folder with no lock file has no holder. It is a check at one
+/// moment: the reader still checks what it reads (a shard's runs against its header).
+void refuse_if_locked(const std::string& folder, const std::string& purpose);
+
 }  // namespace l1andi
