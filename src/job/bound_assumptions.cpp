@@ -144,7 +144,7 @@ std::vector<AssumptionCheck> bound35_assumptions(const app::ScenarioRun& run,
   const sim::LogSample& s0 = r.log.front();
   const double e0 = s0.signals.prediction_error_inf * kRadToDeg;
   out.push_back(check("35-e0", "35",
-                      "The predictor starts at the measured state, e(0) = 0 (NOTES 1)", e0 <= 1e-9,
+                      "The predictor starts at the measured state, e(0) = 0 (docs/method.md section 1)", e0 <= 1e-9,
                       "||x-hat(0) - x(0)|| = " + evidence_number(e0) + " deg/s",
                       {{"initial_prediction_error", e0, "deg/s"}}));
 
@@ -266,7 +266,7 @@ std::vector<AssumptionCheck> bound42_assumptions(const app::ScenarioRun& run,
   const double limit = kSlowLambdaFraction * ctx.lambda_min * p.K_D;
   out.push_back(check(
       "42-slow-lambda", "42",
-      "Slowly varying lambda-hat (NOTES 5: u_NDI uses lambda-hat): max |d lambda-hat/dt| <= 0.1 "
+      "Slowly varying lambda-hat (docs/method.md section 5: u_NDI uses lambda-hat): max |d lambda-hat/dt| <= 0.1 "
       "lambda_min K_D",
       lam_rate <= limit,
       "max |d lambda-hat/dt| = " + evidence_number(lam_rate) + " 1/s against " +

@@ -164,7 +164,7 @@ nlohmann::json l1_design_json(const design::TuningSetup& s, const tune::Gains& g
       "d_theta, d_sigma bound the rates of the true parameters; an instantaneous CG shift is a "
       "step "
       "(infinite rate at one instant): (35) with d = 0 still holds for piecewise-constant "
-      "parameters inside the projection boxes, (42) assumes slowly varying lambda-hat (NOTES 5)",
+      "parameters inside the projection boxes, (42) assumes slowly varying lambda-hat (docs/method.md section 5)",
       "the actuators and the zero-order hold are not in the analysis; the closed-loop damping "
       "(linearised simulation) covers them"};
   return j;

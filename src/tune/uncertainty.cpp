@@ -87,7 +87,7 @@ UncertaintyEstimate estimate_uncertainty(const airframe::AirframeModel& model,
   out.bounds = {f * out.fit.theta_b, f * out.fit.sigma_b, f * out.fit.d_theta, f * out.fit.d_sigma};
 
   std::ostringstream os;
-  os << "delta = G1^-1 (omega_dot_true - omega_dot_nominal) (NOTES section 5, lambda = I) at the "
+  os << "delta = G1^-1 (omega_dot_true - omega_dot_nominal) (docs/method.md section 5, lambda = I) at the "
      << envelope.size() << " envelope trims with the body rates on a " << (2 * L + 1)
      << "^3 grid over [-" << o.rate_max_rad_s << ", " << o.rate_max_rad_s
      << "] rad/s (surfaces at trim), " << out.samples
