@@ -181,6 +181,9 @@ nlohmann::json merge_campaigns(const std::vector<std::string>& dirs, const std::
                                    "another folder");
     }
   }
+  for (const std::string& dir : dirs) {
+    refuse_if_locked(dir, "a shard still being written cannot be merged; wait for it to end");
+  }
   const FolderLock folder_lock(out_dir);
   campaign::check_spill_location(out_dir);
   check_output_file((fs::path(out_dir) / "summary.json").string());
