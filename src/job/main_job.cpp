@@ -357,19 +357,21 @@ void record_campaign_files(RunFolder& f) {
   }
 }
 
-// Publishes report.json, report.html and flown_design.json as one report: both written to their temporaries and
-// completed, the manifest rewritten without a report entry, then both renamed and the manifest
-// with their entry renamed last, while interruptions wait (OutputGroup). A SIGKILL in between
-// leaves a manifest without a "report" entry: no complete pair is claimed.
+// Publishes report.json, report.html and flown_design.json as one report, in one OutputGroup
+// whose renames run while interruptions wait: first the manifest without a report entry, then the
+// three files, then the manifest with their entry. A SIGKILL between two renames leaves a
+// manifest without a "report" entry (no complete pair is claimed) or one describing the files in
+// place; SIGINT, SIGTERM or SIGHUP before the renames leave the earlier report and its manifest
+// as they were, and after them the new ones. (A separate write of the entry-less manifest before
+// the group let an interruption between the two leave the earlier pair unclaimed.)
 void publish_report(RunFolder& f, const std::string& json_text, const std::string& html_text,
                     const std::string& flown_design_text) {
   OutputGroup group;
+  f.report = nullptr;
+  group.add((f.dir / kManifestName).string()).write(manifest_json(f).dump(2) + "\n");
   group.add((f.dir / "report.json").string()).write(json_text);
   group.add((f.dir / "report.html").string()).write(html_text);
   group.add((f.dir / kFlownDesignName).string()).write(flown_design_text);
-  group.finish();
-  f.report = nullptr;
-  write_output_file((f.dir / kManifestName).string(), manifest_json(f).dump(2) + "\n");
   auto entry = [](const std::string& text) {
     return nlohmann::json{{"bytes", text.size()}, {"sha256", sha256_hex(text)}};
   };

@@ -78,7 +78,10 @@ class OutputFile {
 /// uses a manifest written last). If anything fails before the renames, no file is replaced.
 class OutputGroup {
  public:
-  /// Adds an output (checked and created as by OutputFile).
+  /// Adds an output (checked and created as by OutputFile). A path may be added more than once
+  /// (each has its own temporary): its versions are renamed in the order of add(), so the last
+  /// one stays, e.g. a manifest that withdraws a claim before the files change and makes the new
+  /// claim after them, all within one commit.
   OutputFile& add(const std::string& path);
   /// Completes every temporary (flush, mode, fsync, close), renaming none: what remains to do
   /// after it is quick, e.g. before writing a manifest that must come just before the renames.
