@@ -127,7 +127,7 @@ target_link_libraries(l1andi_lti PUBLIC l1andi_core)
 
 add_library(l1andi_analysis
   src/analysis/l1_design.cpp)
-target_link_libraries(l1andi_analysis PUBLIC l1andi_lti)
+target_link_libraries(l1andi_analysis PUBLIC l1andi_lti l1andi_control)
 
 # Airframes: atmosphere, aerodynamics/propulsion models, rigid body with CG offset, actuators,
 # trim and linearisation.

@@ -37,6 +37,7 @@ target_link_libraries(lti_tests PRIVATE l1andi_lti nlohmann_json::nlohmann_json)
 
 l1andi_add_test(analysis_tests
   analysis/l1_design_test.cpp
+  analysis/bound35_test.cpp
   analysis/bounds_reference_test.cpp)
 target_link_libraries(analysis_tests PRIVATE l1andi_analysis nlohmann_json::nlohmann_json)
 
@@ -95,7 +96,8 @@ target_link_libraries(tune_tests PRIVATE l1andi_tune l1andi_design l1andi_app l1
 
 # The paper's claims on the shipped design (every scenario x controller, about 3 s).
 l1andi_add_test(app_tests
-  app/scenario_claims_test.cpp)
+  app/scenario_claims_test.cpp
+  app/bound35_sites_test.cpp)
 target_link_libraries(app_tests PRIVATE l1andi_app l1andi_job)
 
 l1andi_add_test(tune_cli_tests

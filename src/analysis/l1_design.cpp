@@ -107,6 +107,37 @@ lti::StateSpace c_phi_inv_system(const Eigen::MatrixXd& A_m, const Eigen::Matrix
   return lti::StateSpace(-a * I, I, -a * Ginv * (a * I + A_m), a * Ginv);
 }
 
+Bound35 bound35(const Bound35Inputs& in) {
+  Bound35 b;
+  const double pq = in.lambda_max_P / in.lambda_min_Q;
+  auto bound = [&](double Theta) {
+    return in.factored_gamma ? std::sqrt(Theta / in.lambda_min_P) / std::sqrt(in.Gamma)
+                             : std::sqrt(Theta / (in.lambda_min_P * in.Gamma));
+  };
+  if (in.uncertainty) {
+    const Bound35Inputs::UncertaintyBounds& u = *in.uncertainty;
+    const double drift = u.theta_b * u.d_theta + u.sigma_b * u.d_sigma;
+    const double tb2 = u.theta_b * u.theta_b, sb2 = u.sigma_b * u.sigma_b;
+    const double dm = u.channels;
+    b.Theta_paper = 4.0 * (1.0 + tb2 + sb2 + pq * drift);  // (22)
+    b.Theta_mimo = dm * ((1.0 - u.lambda_min) * (1.0 - u.lambda_min) + 4.0 * tb2 + 4.0 * sb2) +
+                   4.0 * dm * pq * drift;  // docs/method.md §5
+    b.from_uncertainty_bounds_rad_s = bound(*b.Theta_mimo);
+    b.from_uncertainty_bounds_paper_rad_s = bound(*b.Theta_paper);
+  }
+  if (in.boxes) {
+    const Bound35Inputs::ProjectionBoxes& x = *in.boxes;
+    auto widths = [](const control::Box& box) { return (box.upper - box.lower).squaredNorm(); };
+    b.Theta_projection_boxes = widths(x.lambda) + widths(x.theta) + widths(x.sigma);
+    // Without a rate (d_σ = 0) the term is 0 whatever P and Q (no 0·∞).
+    b.Theta_projection_boxes_d_term =
+        x.d_sigma == 0.0 ? 0.0 : 4.0 * pq * x.sigma.upper.cwiseAbs().sum() * x.d_sigma;
+    b.from_projection_boxes_rad_s =
+        bound(*b.Theta_projection_boxes + *b.Theta_projection_boxes_d_term);
+  }
+  return b;
+}
+
 L1DesignAnalysis analyse_l1_design(const L1DesignInputs& in, double relative_tolerance) {
   validate(in);
   L1DesignAnalysis r;
@@ -127,15 +158,18 @@ L1DesignAnalysis analyse_l1_design(const L1DesignInputs& in, double relative_tol
   r.lyapunov = lti::solve_lyapunov(in.A_m, in.Q);
   r.lambda_min_Q =
       Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(in.Q, Eigen::EigenvaluesOnly).eigenvalues()(0);
-  const double pq = r.lyapunov.lambda_max / r.lambda_min_Q;
-  const double drift = in.theta_b * in.d_theta + in.sigma_b * in.d_sigma;
-  const double tb2 = in.theta_b * in.theta_b, sb2 = in.sigma_b * in.sigma_b;
-  const double dm = static_cast<double>(m);
-  r.Theta_paper = 4.0 * (1.0 + tb2 + sb2 + pq * drift);  // (22)
-  r.Theta_mimo = dm * ((1.0 - in.lambda_min) * (1.0 - in.lambda_min) + 4.0 * tb2 + 4.0 * sb2) +
-                 4.0 * dm * pq * drift;                                      // docs/method.md §5
-  r.bound35 = std::sqrt(r.Theta_mimo / (r.lyapunov.lambda_min * in.Gamma));  // (35)
-  r.bound35_paper = std::sqrt(r.Theta_paper / (r.lyapunov.lambda_min * in.Gamma));
+  Bound35Inputs bi;
+  bi.lambda_min_P = r.lyapunov.lambda_min;
+  bi.lambda_max_P = r.lyapunov.lambda_max;
+  bi.lambda_min_Q = r.lambda_min_Q;
+  bi.Gamma = in.Gamma;
+  bi.uncertainty = {
+      static_cast<double>(m), in.lambda_min, in.theta_b, in.sigma_b, in.d_theta, in.d_sigma};
+  const Bound35 b35 = bound35(bi);
+  r.Theta_paper = *b35.Theta_paper;
+  r.Theta_mimo = *b35.Theta_mimo;
+  r.bound35 = *b35.from_uncertainty_bounds_rad_s;
+  r.bound35_paper = *b35.from_uncertainty_bounds_paper_rad_s;
 
   const lti::StateSpace filter = low_pass_filter(m, a);
   r.c = NormEnclosure::of(lti::l1_norm(filter, opt));

@@ -69,13 +69,21 @@ void mark_linear_instability(ScenarioRun& run) {
   run.result.status = sim::RunStatus::unstable;
 }
 
-double bound35_rad_s(const control::RateControllerParams& p) {
-  auto widths = [](const control::Box& b) { return (b.upper - b.lower).squaredNorm(); };
-  const double Theta = widths(p.lambda_box) + widths(p.theta_box) + widths(p.sigma_box);
+analysis::Bound35 controller_bound35(const control::RateControllerParams& p, double d_sigma) {
   // P of A_mᵀP + PA_m = −Q, as the controller's adaptive laws use it.
   const Eigen::Matrix3d P = control::RateController(p).P();
-  const double lambda_min_P = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(P).eigenvalues()(0);
-  return std::sqrt(Theta / (lambda_min_P * p.Gamma));  // (35)
+  const Eigen::Vector3d eig_P = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(P).eigenvalues();
+  analysis::Bound35Inputs b;
+  b.lambda_min_P = eig_P(0);
+  b.lambda_max_P = eig_P(2);
+  b.lambda_min_Q = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(p.Q).eigenvalues()(0);
+  b.Gamma = p.Gamma;
+  b.boxes = {p.lambda_box, p.theta_box, p.sigma_box, d_sigma};
+  return analysis::bound35(b);
+}
+
+double bound35_rad_s(const control::RateControllerParams& p) {
+  return *controller_bound35(p).from_projection_boxes_rad_s;  // (35)
 }
 
 ScenarioRun run_scenario(const design::Design& d, const PreparedDesign& p,

@@ -156,12 +156,10 @@ std::vector<AssumptionCheck> bound35_assumptions(const app::ScenarioRun& run,
           ? "CG shift: ramp over " + evidence_number(shift_ramp_s) + " s from " +
                 evidence_number(shift_time_s) + " s"
           : "CG shift: step change only, at " + evidence_number(shift_time_s) + " s";
-  auto widths = [](const control::Box& b) { return (b.upper - b.lower).squaredNorm(); };
-  const double Theta0 = widths(p.lambda_box) + widths(p.theta_box) + widths(p.sigma_box);
-  const double Theta_d = 4.0 * p_over_q(p) * p.sigma_box.upper.cwiseAbs().sum() * d_meas;
-  const Eigen::Matrix3d P = control::RateController(p).P();
-  const double lminP = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(P).eigenvalues()(0);
-  const double b_d = std::sqrt((Theta0 + Theta_d) / (lminP * p.Gamma)) * kRadToDeg;
+  const analysis::Bound35 b35 = app::controller_bound35(p, d_meas);
+  const double Theta0 = *b35.Theta_projection_boxes;
+  const double Theta_d = *b35.Theta_projection_boxes_d_term;
+  const double b_d = *b35.from_projection_boxes_rad_s * kRadToDeg;
   out.push_back(
       check("35-d0", "35",
             "Piecewise-constant true parameters (d = 0): steps (the CG shift, command edges) are "

@@ -91,13 +91,17 @@ TuningFigures figures(const TuningSpec& spec, const std::vector<EnvelopePoint>& 
   // P of A_mᵀP + PA_m = −Q for diagonal A_m = −diag(ω) and diagonal Q: P = diag(q_i/(2ω_i)).
   const Eigen::Vector3d P = g.q.cwiseQuotient(2.0 * g.omega_rad_s);
   f.lambda_min_P = P.minCoeff();
-  const double m = 3.0, lam = spec.lambda_min;
-  const double drift = u.theta_b * u.d_theta + u.sigma_b * u.d_sigma;
-  f.Theta =
-      m * ((1.0 - lam) * (1.0 - lam) + 4.0 * u.theta_b * u.theta_b + 4.0 * u.sigma_b * u.sigma_b) +
-      4.0 * m * (P.maxCoeff() / g.q.minCoeff()) * drift;  // Θ_mimo, docs/method.md §5
+  analysis::Bound35Inputs b;
+  b.lambda_min_P = f.lambda_min_P;
+  b.lambda_max_P = P.maxCoeff();
+  b.lambda_min_Q = g.q.minCoeff();
+  b.Gamma = g.Gamma;
+  b.factored_gamma = true;  // √(Θ/λmin(P)) is (43)'s root below
+  b.uncertainty = {3.0, spec.lambda_min, u.theta_b, u.sigma_b, u.d_theta, u.d_sigma};
+  const analysis::Bound35 b35 = analysis::bound35(b);
+  f.Theta = *b35.Theta_mimo;                       // docs/method.md §5
+  f.bound35 = *b35.from_uncertainty_bounds_rad_s;  // (35)
   const double root = std::sqrt(f.Theta / f.lambda_min_P);
-  f.bound35 = root / std::sqrt(g.Gamma);                                         // (35)
   f.gamma1 = f.condition_value < 1.0 ? root / (1.0 - f.condition_value) : kInf;  // (43), ‖C‖ = 1
   f.objective = f.gamma1 / std::sqrt(g.Gamma);                                   // (42)
 

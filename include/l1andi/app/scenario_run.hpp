@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "l1andi/airframe/trim.hpp"
+#include "l1andi/analysis/l1_design.hpp"
 #include "l1andi/design/design_file.hpp"
 #include "l1andi/sim/closed_loop.hpp"
 #include "l1andi/sim/closed_loop_modes.hpp"
@@ -32,7 +33,12 @@ PreparedDesign prepare(const design::Design& d);
 sim::ClosedLoopSetup closed_loop_setup(const design::Design& d, const PreparedDesign& p,
                                        control::ControllerKind kind);
 
-/// Bound (35) on ‖x̂ − x‖∞, rad/s, for the controller's projection boxes:
+/// analysis::bound35 from the controller's projection boxes: P of RateController(p) (its
+/// eigenvalues), λmin(Q), Γ, the λ̂, θ̂, σ̂ boxes and a rate bound d_sigma of σ (rad/s²).
+analysis::Bound35 controller_bound35(const control::RateControllerParams& p, double d_sigma = 0.0);
+
+/// Bound (35) on ‖x̂ − x‖∞, rad/s, for the controller's projection boxes (controller_bound35's
+/// from_projection_boxes_rad_s with d_σ = 0):
 ///   √(Θ/(λmin(P) Γ)),  Θ = Σ_k (box width)² over λ̂, θ̂, σ̂ (docs/method.md §5, Θ_m, d_θ = d_σ = 0).
 /// Its assumptions: the true λ, θ, σ lie in the boxes and are piecewise constant (a step, like an
 /// instantaneous CG shift, keeps V ≤ Θ/Γ because Θ already takes the largest estimation error
