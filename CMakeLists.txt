@@ -202,7 +202,8 @@ target_link_libraries(l1andi_design PUBLIC l1andi_analysis l1andi_airframe l1and
 # Running a design's scenarios (trim once, fly, measure): simulate, campaigns, the tuner.
 add_library(l1andi_app
   src/app/scenario_run.cpp
-  src/app/tuning_closed_loop.cpp)
+  src/app/tuning_closed_loop.cpp
+  src/app/tuning_problem.cpp)
 target_link_libraries(l1andi_app PUBLIC l1andi_design l1andi_sim)
 
 # Monte Carlo campaigns (docs/campaigns.md): runner (threads, runs.jsonl, resume, shards, merge) and

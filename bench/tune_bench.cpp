@@ -9,6 +9,7 @@
 #include <benchmark/benchmark.h>
 
 #include "l1andi/app/tuning_closed_loop.hpp"
+#include "l1andi/app/tuning_problem.hpp"
 #include "l1andi/design/design_file.hpp"
 #include "l1andi/design/tuning.hpp"
 #include "l1andi/tune/l1_tuning.hpp"
@@ -20,13 +21,13 @@ const std::string kDesign = std::string(L1ANDI_SOURCE_DIR) + "/designs/rcam_crui
 void BM_TuneSetup(benchmark::State& state) {
   const l1andi::design::Design d = l1andi::design::read_design(kDesign);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(l1andi::design::tuning_setup(d));
+    benchmark::DoNotOptimize(l1andi::app::tuning_problem(d));
   }
 }
 
 void BM_Damping(benchmark::State& state) {
   const l1andi::design::Design d = l1andi::design::read_design(kDesign);
-  const l1andi::design::TuningSetup s = l1andi::design::tuning_setup(d);
+  const l1andi::app::TuningProblem s = l1andi::app::tuning_problem(d);
   const l1andi::tune::ClosedLoopModel model = l1andi::app::tuning_closed_loop(d, s.spec);
   for (auto _ : state) {
     benchmark::DoNotOptimize(model.damping(s.start));
@@ -35,7 +36,7 @@ void BM_Damping(benchmark::State& state) {
 
 void BM_Tune(benchmark::State& state, l1andi::tune::Backend backend, bool damping) {
   const l1andi::design::Design d = l1andi::design::read_design(kDesign);
-  const l1andi::design::TuningSetup s = l1andi::design::tuning_setup(d);
+  const l1andi::app::TuningProblem s = l1andi::app::tuning_problem(d);
   const l1andi::tune::ClosedLoopModel model = l1andi::app::tuning_closed_loop(d, s.spec);
   l1andi::tune::TuningSpec spec = s.spec;
   spec.backend = backend;

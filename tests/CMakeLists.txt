@@ -66,7 +66,8 @@ target_link_libraries(sim_tests PRIVATE l1andi_sim)
 l1andi_add_test(design_tests
   design/json_input_test.cpp
   design/design_file_test.cpp
-  design/design_checks_test.cpp)
+  design/design_checks_test.cpp
+  design/typed_design_test.cpp)
 target_link_libraries(design_tests PRIVATE l1andi_design)
 
 # Runs the built program as a user would; needs the l1andi target built first.
@@ -97,7 +98,8 @@ target_link_libraries(tune_tests PRIVATE l1andi_tune l1andi_design l1andi_app l1
 # The paper's claims on the shipped design (every scenario x controller, about 3 s).
 l1andi_add_test(app_tests
   app/scenario_claims_test.cpp
-  app/bound35_sites_test.cpp)
+  app/bound35_sites_test.cpp
+  app/tuning_problem_test.cpp)
 target_link_libraries(app_tests PRIVATE l1andi_app l1andi_job)
 
 l1andi_add_test(tune_cli_tests

@@ -4,23 +4,12 @@
 #include <exception>
 #include <memory>
 
+#include "l1andi/design/tuning.hpp"
+
 namespace l1andi::app {
 
 design::Design with_gains(const design::Design& d, const tune::Gains& g) {
-  design::Design out = d;
-  control::RateControllerParams& r = out.rate_controller;
-  r.K_D = g.K_D;
-  r.Gamma = g.Gamma;
-  r.Q = g.q.asDiagonal();
-  r.omega_rad_s = g.omega_rad_s;
-  // The document too, so that the design written out (flown_design.json) and every hash of it
-  // carry the gains that are flown. Doubles round-trip exactly through nlohmann's output.
-  nlohmann::json& rate = out.document["controller"]["rate"];
-  rate["K_D"] = g.K_D;
-  rate["Gamma"] = g.Gamma;
-  rate["Q_diag"] = {g.q(0), g.q(1), g.q(2)};
-  rate["omega_rad_s"] = {g.omega_rad_s(0), g.omega_rad_s(1), g.omega_rad_s(2)};
-  return out;
+  return design::with_rate_gains(d, g);
 }
 
 sim::SimConfig damping_config(const design::Design& d) {

@@ -120,7 +120,7 @@ CaseSetup apply_case(const design::Design& d, const CampaignSpec& c, const Case&
   if (auto v = value_of(k, Parameter::shift_ramp_s)) sc.shift_ramp_s = std::max(0.0, *v);
   if (auto v = value_of(k, Parameter::actuator_bandwidth_rad_s)) {
     for (const char* name : {"aileron", "elevator", "rudder"}) {
-      dd.actuator_channels[name]["bandwidth_rad_s"] = *v;
+      dd.actuator_channels[name].bandwidth_rad_s = *v;
     }
   }
   if (auto v = value_of(k, Parameter::input_delay_s)) sc.input_delay_s = std::max(0.0, *v);
@@ -235,7 +235,7 @@ nlohmann::json campaign_header(const design::Design& d, const CampaignSpec& c,
   }
   return {{"log_format", kLogFormat},
           {"tool", std::string("l1andi ") + kVersion},
-          {"design_sha256", sha256_hex(d.document.dump())},
+          {"design_sha256", sha256_hex(d.resolved_json)},
           {"gains", {{"source", id.gains_source}, {"hash", gains_sha256(d.rate_controller)}}},
           {"overrides", overrides},
           {"seed", c.seed},

@@ -9,6 +9,7 @@
 
 #include "cli_options.hpp"
 #include "l1andi/app/tuning_closed_loop.hpp"
+#include "l1andi/app/tuning_problem.hpp"
 #include "l1andi/core/error.hpp"
 #include "l1andi/core/output_file.hpp"
 #include "l1andi/core/version.hpp"
@@ -88,7 +89,7 @@ int run_tune(const TuneOptions& o) {
       throw Error("output", o.history + ": is also the -o file: give --history another name");
     }
   }
-  const design::TuningSetup setup = design::tuning_setup(d);
+  const app::TuningProblem setup = app::tuning_problem(d);
 
   tune::TuneCallbacks cb;
   const bool terminal = ::isatty(STDERR_FILENO) == 1;

@@ -499,7 +499,7 @@ Design read_validated(const nlohmann::json& doc, const std::string& path) {
 
   Design d;
   d.file = path;
-  d.document = doc;
+  d.resolved_json = doc.dump();
   d.schema_version = doc.at("schema_version").get<int>();
   d.description = doc.value("description", std::string());
   const nlohmann::json& af = doc.at("airframe");
@@ -591,8 +591,18 @@ Design read_validated(const nlohmann::json& doc, const std::string& path) {
   }
   read_scenarios(doc, path, d);
   read_campaign(doc, path, d);
+  read_tuning(doc, d);
   d.actuator_set = doc.at("actuators").at("set").get<std::string>();
-  d.actuator_channels = doc.at("actuators").value("channels", nlohmann::json::object());
+  if (doc.at("actuators").contains("channels")) {
+    for (const auto& [name, j] : doc.at("actuators").at("channels").items()) {
+      ActuatorChannelOverride& c = d.actuator_channels[name];
+      if (j.contains("bandwidth_rad_s")) c.bandwidth_rad_s = j.at("bandwidth_rad_s").get<double>();
+      if (j.contains("min")) c.min = j.at("min").get<double>();
+      if (j.contains("max")) c.max = j.at("max").get<double>();
+      if (j.contains("rate_limit")) c.rate_limit = j.at("rate_limit").get<double>();
+      if (j.contains("confirmed")) c.confirmed = j.at("confirmed").get<bool>();
+    }
+  }
   try {
     (void)actuator_set(d, 2);  // limits consistent (min < max), names the channel otherwise
   } catch (const Error& e) {
@@ -621,15 +631,16 @@ airframe::ActuatorSet actuator_set(const Design& d, int engines) {
   airframe::ActuatorSet set = d.actuator_set == "rcam" ? airframe::rcam_actuators(engines)
                                                        : airframe::paper_actuators(engines);
   for (airframe::ActuatorChannel& c : set.channels) {
-    if (!d.actuator_channels.contains(c.name)) continue;
-    const nlohmann::json& j = d.actuator_channels.at(c.name);
+    const auto it = d.actuator_channels.find(c.name);
+    if (it == d.actuator_channels.end()) continue;
+    const ActuatorChannelOverride& o = it->second;
     const bool throttle = c.name.rfind("throttle", 0) == 0;
     const double scale = throttle ? 1.0 : kDegToRad;  // surfaces in deg in the file
-    c.bandwidth_rad_s = j.value("bandwidth_rad_s", c.bandwidth_rad_s);
-    if (j.contains("min")) c.min = j.at("min").get<double>() * scale;
-    if (j.contains("max")) c.max = j.at("max").get<double>() * scale;
-    if (j.contains("rate_limit")) c.rate_limit = j.at("rate_limit").get<double>() * scale;
-    c.confirmed = j.value("confirmed", c.confirmed);
+    c.bandwidth_rad_s = o.bandwidth_rad_s.value_or(c.bandwidth_rad_s);
+    if (o.min) c.min = *o.min * scale;
+    if (o.max) c.max = *o.max * scale;
+    if (o.rate_limit) c.rate_limit = *o.rate_limit * scale;
+    c.confirmed = o.confirmed.value_or(c.confirmed);
   }
   set.validate();
   return set;
@@ -644,6 +655,10 @@ airframe::TrimRequest trim_request(const Design& d, const airframe::AirframeMode
   rq.mass = mass_properties(d, model);
   return rq;
 }
+
+nlohmann::json resolved_document(const Design& d) { return nlohmann::json::parse(d.resolved_json); }
+
+std::string design_file_text(const Design& d) { return resolved_document(d).dump(2) + "\n"; }
 
 std::string design_schema_markdown() {
   std::ostringstream os;

@@ -162,8 +162,7 @@ class Checks {
       case Parameter::cg_shift_z_m: {
         if (!shift) return std::nullopt;
         const int k = static_cast<int>(p) - static_cast<int>(Parameter::cg_shift_x_m);
-        const bool own =
-            d_.document.contains(nlohmann::json::json_pointer(scenario + "/cg_shift/to_m"));
+        const bool own = s.own_cg_shift_target;
         return std::make_pair(
             s.config.cg_after_m(k),
             (own ? scenario + "/cg_shift/to_m/" : std::string("/cg/shift_m/")) + std::to_string(k));
@@ -209,7 +208,7 @@ std::vector<Warning> plausibility_warnings(const Design& d) {
   if (d.cg.shift_m) checks.cg_position("/cg/shift_m", "the CG shift target", *d.cg.shift_m);
   for (const ScenarioSpec& s : d.scenarios) {
     const std::string to = "/scenarios/" + escape_pointer_token(s.name) + "/cg_shift/to_m";
-    if (d.document.contains(nlohmann::json::json_pointer(to))) {
+    if (s.own_cg_shift_target) {
       checks.cg_position(to, "the CG shift target", s.config.cg_after_m);
     }
   }

@@ -101,6 +101,7 @@ ScenarioSpec read_scenario(const Design& d, const std::string& name, const nlohm
     c.shift_ramp_s = cs.value("ramp_s", 0.0);
     if (cs.contains("to_m")) {
       c.cg_after_m = vec3_of(cs.at("to_m"));
+      s.own_cg_shift_target = true;
     } else if (d.cg.shift_m) {
       c.cg_after_m = *d.cg.shift_m;
     } else {

@@ -17,6 +17,7 @@
 #include "l1andi/analysis/l1_design.hpp"
 #include "l1andi/app/scenario_run.hpp"
 #include "l1andi/app/tuning_closed_loop.hpp"
+#include "l1andi/app/tuning_problem.hpp"
 #include "l1andi/campaign/campaign.hpp"
 #include "l1andi/core/error.hpp"
 #include "l1andi/core/output_file.hpp"
@@ -91,7 +92,7 @@ nlohmann::json traceability(const MainJobOptions& o, const design::Design& d, in
                         ? nlohmann::json()
                         : nlohmann::json(L1ANDI_IPOPT_VERSION)}}},
         {"command_line", o.command_line}, {"design_file", o.design_path},
-        {"design_sha256", sha256_hex(slurp(o.design_path))}, {"design_resolved", d.document},
+        {"design_sha256", sha256_hex(slurp(o.design_path))}, {"design_resolved", design::resolved_document(d)},
         {"rng", "Philox4x32-10 (Random123), key = campaign seed, counter = (index, purpose, run)"},
         {"campaign_seed", d.campaign ? nlohmann::json(d.campaign->seed) : nlohmann::json()},
         {"host", host}, {
@@ -109,7 +110,7 @@ nlohmann::json gains_json(const tune::Gains& g) {
 
 // L1 design of `gains` at every envelope point (docs/method.md §4-5): the certified ‖H1‖_L1, (16)
 // per point at λmin, and the bounds at the worst point.
-nlohmann::json l1_design_json(const design::TuningSetup& s, const tune::Gains& g,
+nlohmann::json l1_design_json(const app::TuningProblem& s, const tune::Gains& g,
                               const tune::TuningFigures& fig) {
   nlohmann::json points = nlohmann::json::array();
   std::optional<analysis::L1DesignAnalysis> worst;
@@ -416,7 +417,7 @@ nlohmann::json run_main_job(const MainJobOptions& o) {
       {"actuator_set", d.actuator_set}};
 
   stage("trim envelope");
-  const design::TuningSetup setup = design::tuning_setup(d);
+  const app::TuningProblem setup = app::tuning_problem(d);
   nlohmann::json trims = nlohmann::json::array();
   for (const tune::EnvelopeTrim& t : setup.envelope) {
     const airframe::OperatingPoint& op = t.trim.point;
@@ -641,8 +642,8 @@ nlohmann::json run_main_job(const MainJobOptions& o) {
   // The design as flown: the resolved document (overrides applied) with the flown gains and the
   // campaign's run count, so that `l1andi simulate flown_design.json --campaign-run K` replays
   // run K of this report's campaign exactly.
-  nlohmann::json flown_document = flown.document;
-  if (flown.campaign && o.runs) flown_document["campaign"]["runs"] = *o.runs;
+  const std::string flown_design_text = design::design_file_text(
+      flown.campaign && o.runs ? design::with_campaign_runs(flown, *o.runs) : flown);
   const std::string flown_design_path = (fs::path(out_dir) / "flown_design.json").string();
   report["flown_design"] = {{"file", flown_design_path},
                             {"gains", flown_gains},
@@ -755,7 +756,7 @@ nlohmann::json run_main_job(const MainJobOptions& o) {
 
   stage("report");
   publish_report(folder, report.dump(2) + "\n", render_html(report, traces),
-                 flown_document.dump(2) + "\n");
+                 flown_design_text);
   return report;
 }
 

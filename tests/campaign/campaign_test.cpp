@@ -254,7 +254,7 @@ TEST_F(CampaignRunner, HeaderAndSummaryStateTheDesignAndTheFlownGains) {
   std::getline(in, line);
   const nlohmann::json h = nlohmann::json::parse(line).at("header");
   EXPECT_EQ(h.at("log_format"), kLogFormat);
-  EXPECT_EQ(h.at("design_sha256"), sha256_hex(design_.document.dump()));
+  EXPECT_EQ(h.at("design_sha256"), sha256_hex(design_.resolved_json));
   EXPECT_EQ(h.at("gains"), (nlohmann::json{{"source", "design"},
                                            {"hash", gains_sha256(design_.rate_controller)}}));
   EXPECT_EQ(h.at("overrides"), nlohmann::json::array());

@@ -97,7 +97,9 @@ TEST_F(DesignFile, ReadsShippedCruiseDesignIntoTypedValues) {
 }
 
 TEST_F(DesignFile, KeepsTheDocumentItRead) {
-  EXPECT_EQ(read_design(kCruisePath).document, cruise_doc());
+  const Design d = read_design(kCruisePath);
+  EXPECT_EQ(json::parse(d.resolved_json), cruise_doc());
+  EXPECT_EQ(d.resolved_json, cruise_doc().dump());  // the canonical text that is hashed
 }
 
 TEST_F(DesignFile, ShippedDesignSatisfiesTheSchema) {
@@ -465,7 +467,7 @@ TEST(ParseOverride, MalformedEscapeInPointerIsInputErrorOfSet) {
 TEST_F(DesignFile, OverrideReplacesTheValueBeforeTyping) {
   const Design d = read_design(kCruisePath, {parse_override("/mass/mass_kg=150000")});
   EXPECT_EQ(d.mass_kg, 150000.0);
-  EXPECT_EQ(d.document.at("/mass/mass_kg"_json_pointer), json(150000));
+  EXPECT_EQ(json::parse(d.resolved_json).at("/mass/mass_kg"_json_pointer), json(150000));
 }
 
 TEST_F(DesignFile, OverrideOfAStringEnumTakesEffect) {

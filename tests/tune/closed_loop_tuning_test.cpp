@@ -10,6 +10,7 @@
 
 #include "l1andi/app/scenario_run.hpp"
 #include "l1andi/app/tuning_closed_loop.hpp"
+#include "l1andi/app/tuning_problem.hpp"
 #include "l1andi/design/design_file.hpp"
 #include "l1andi/design/tuning.hpp"
 #include "support/temp_dir.hpp"
@@ -22,7 +23,7 @@ constexpr const char* kDamping = "closed_loop_damping@nominal";
 
 struct Shipped {
   design::Design d = design::read_design(kDesign);
-  design::TuningSetup setup = design::tuning_setup(d);
+  app::TuningProblem setup = app::tuning_problem(d);
   ClosedLoopModel model = app::tuning_closed_loop(d, setup.spec);
   app::PreparedDesign prepared = app::prepare(d);
 };

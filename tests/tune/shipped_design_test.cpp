@@ -7,6 +7,7 @@
 #include <random>
 
 #include "l1andi/airframe/linearise.hpp"
+#include "l1andi/app/tuning_problem.hpp"
 #include "l1andi/design/design_file.hpp"
 #include "l1andi/design/tuning.hpp"
 #include "l1andi/report/json_results.hpp"
@@ -19,7 +20,7 @@ const std::string kDesign = std::string(L1ANDI_SOURCE_DIR) + "/designs/rcam_crui
 
 struct Shipped {
   design::Design d = design::read_design(kDesign);
-  design::TuningSetup setup = design::tuning_setup(d);
+  app::TuningProblem setup = app::tuning_problem(d);
 };
 
 const Shipped& shipped() {
@@ -130,7 +131,7 @@ TEST_F(RoundTrip, TunedDesignReloadsWithTheTunersFigures) {
   EXPECT_EQ(d.rate_controller.K_D, r.after.gains.K_D);
   EXPECT_EQ(d.rate_controller.Gamma, r.after.gains.Gamma);
   for (int k = 0; k < 3; ++k) EXPECT_EQ(d.rate_controller.Q(k, k), r.after.gains.q(k));
-  design::TuningSetup s2 = design::tuning_setup(d);
+  app::TuningProblem s2 = app::tuning_problem(d);
   s2.spec.zeta_min.reset();  // as run() tuned it
   Gains g;
   g.K_D = d.rate_controller.K_D;

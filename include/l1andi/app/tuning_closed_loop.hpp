@@ -31,7 +31,8 @@ namespace l1andi::app {
 
 inline constexpr double kSimPenaltyRate = 300.0;  ///< K above, rad²/s²
 
-/// The design with /controller/rate K_D, Γ, diag Q and ω replaced by `g` (typed fields only).
+/// The design with /controller/rate K_D, Γ, diag Q and ω replaced by `g`: design::with_rate_gains
+/// (the typed fields and the resolved text).
 design::Design with_gains(const design::Design& d, const tune::Gains& g);
 
 /// The configuration of the damping check (see above).

@@ -9,6 +9,8 @@
 // file: the value is the override's ("--set /mass/mass_kg: …", file() "--set"; or the option it
 // stands for: "--mass: /mass/mass_kg: …"). pointer() stays the value's JSON pointer.
 
+#include <array>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -49,6 +51,40 @@ struct ScenarioSpec {
   std::vector<control::ControllerKind> controllers;  ///< those flown by `--controller all`
   double metrics_event_s = 0.0;  ///< error metrics are taken after this time
   double settling_band = 0.1;    ///< deg/s or deg
+  /// /scenarios/NAME/cg_shift/to_m given (the target CG is the scenario's, not /cg/shift_m).
+  bool own_cg_shift_target = false;
+};
+
+/// One entry of /actuators/channels: the values it replaces in the set, in the file's units (deg
+/// and deg/s for the surfaces, the throttle's unit for throttles); absent keys keep the set's.
+struct ActuatorChannelOverride {
+  std::optional<double> bandwidth_rad_s, min, max, rate_limit;
+  std::optional<bool> confirmed;
+};
+
+/// The /tuning section as written, absent keys empty (docs/design-file.md gives the defaults).
+/// design::tuning_setup (design/tuning.hpp) applies the defaults and the checks that involve the
+/// rest of the design, so that a design whose /tuning does not fit it still trims and flies.
+struct TuningSection {
+  struct Ranges3 {
+    Vec3 min = Vec3::Zero(), max = Vec3::Zero();
+  };
+  struct Uncertainty {
+    std::string method = "estimate";
+    std::optional<double> theta_b, sigma_b, d_theta, d_sigma;    ///< method given
+    std::optional<double> rate_max_rad_s, margin, cg_transit_s;  ///< method estimate
+    std::optional<int> rate_levels;                              ///< method estimate
+  };
+  std::optional<std::array<double, 2>> K_D, Gamma;  ///< [min, max]
+  std::optional<Ranges3> Q_diag, omega_rad_s;
+  std::optional<double> lambda_min, condition_margin, filter_bandwidth_fraction,
+      adaptation_step_fraction, adaptation_regressor, zeta_min, zeta_min_frequency_rad_s, tau_min_s,
+      mixed_weight;
+  std::optional<unsigned long> seed;
+  std::optional<int> max_evaluations, sim_max_evaluations;
+  std::optional<std::vector<std::string>> sim_scenarios;
+  std::optional<std::string> objective, backend;
+  Uncertainty uncertainty;
 };
 
 struct Design {
@@ -62,7 +98,7 @@ struct Design {
   FlightCondition flight;
   CgConfig cg;
   std::string actuator_set = "paper";
-  nlohmann::json actuator_channels = nlohmann::json::object();  ///< per-channel replacements
+  std::map<std::string, ActuatorChannelOverride> actuator_channels;  ///< by channel name
   control::RateControllerParams rate_controller;  ///< kind l1andi; the defaults if absent
   double controller_sample_time_s = 1e-3;
   control::OuterLoopParams outer_loop;
@@ -70,7 +106,11 @@ struct Design {
   sim::ThrottlePi throttle_pi;
   std::vector<ScenarioSpec> scenarios;  ///< in the (sorted) order of the file's keys
   std::optional<campaign::CampaignSpec> campaign;
-  nlohmann::json document;  ///< the validated document, overrides applied
+  TuningSection tuning;
+  /// The validated document, overrides applied, as compact JSON text (nlohmann's dump()): the
+  /// canonical resolved design, hashed by the campaign log's design_sha256. Every function that
+  /// derives a design from this one (design/tuning.hpp) keeps it in step with the typed fields.
+  std::string resolved_json;
   /// Plausibility warnings (plausibility_warnings), for the CLI to print once.
   std::vector<Warning> warnings;
 };
@@ -110,6 +150,12 @@ void apply_override(nlohmann::json& doc, const Override& o);
 void read_scenarios(const nlohmann::json& doc, const std::string& file, Design& d);
 /// The /campaign section (called by read_design after the scenarios).
 void read_campaign(const nlohmann::json& doc, const std::string& file, Design& d);
+/// The /tuning section as written (called by read_design; its checks are tuning_setup's).
+void read_tuning(const nlohmann::json& doc, Design& d);
+/// The resolved document (Design::resolved_json parsed), for a report that embeds it.
+nlohmann::json resolved_document(const Design& d);
+/// The resolved document as a design file: indented by 2, with a final newline.
+std::string design_file_text(const Design& d);
 /// Throws InputError(file, "/scenarios", …) listing the known names when there is none such.
 const ScenarioSpec& find_scenario(const Design& d, const std::string& name);
 
