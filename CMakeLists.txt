@@ -127,7 +127,7 @@ target_link_libraries(l1andi_lti PUBLIC l1andi_core)
 
 add_library(l1andi_analysis
   src/analysis/l1_design.cpp)
-target_link_libraries(l1andi_analysis PUBLIC l1andi_lti)
+target_link_libraries(l1andi_analysis PUBLIC l1andi_lti l1andi_control)
 
 # Airframes: atmosphere, aerodynamics/propulsion models, rigid body with CG offset, actuators,
 # trim and linearisation.
@@ -215,6 +215,7 @@ target_compile_options(l1andi_campaign PRIVATE -Wno-array-bounds -Wno-restrict -
 add_library(l1andi_app
   src/app/scenario_run.cpp
   src/app/tuning_closed_loop.cpp
+  src/app/tuning_problem.cpp
   src/app/campaign_flyer.cpp)
 target_link_libraries(l1andi_app PUBLIC l1andi_design l1andi_sim l1andi_campaign)
 

@@ -52,7 +52,7 @@ nlohmann::json fly_campaign(const campaign::CampaignSpec& c, const std::string& 
   o.threads = threads;
   return report::fly_campaign_folder(
       flyer, s,
-      campaign::campaign_header(s, sha256_hex(shipped().document.dump()),
+      campaign::campaign_header(s, sha256_hex(shipped().resolved_json),
                                 shipped().rate_controller),
       o);
 }

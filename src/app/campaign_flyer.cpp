@@ -49,7 +49,7 @@ CaseSetup apply_case(const design::Design& d, const campaign::CampaignSpec& c,
   if (auto v = value_of(k, Parameter::shift_ramp_s)) sc.shift_ramp_s = std::max(0.0, *v);
   if (auto v = value_of(k, Parameter::actuator_bandwidth_rad_s)) {
     for (const char* name : {"aileron", "elevator", "rudder"}) {
-      dd.actuator_channels[name]["bandwidth_rad_s"] = *v;
+      dd.actuator_channels[name].bandwidth_rad_s = *v;
     }
   }
   if (auto v = value_of(k, Parameter::input_delay_s)) sc.input_delay_s = std::max(0.0, *v);

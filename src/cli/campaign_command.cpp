@@ -61,7 +61,7 @@ campaign::CampaignHeader campaign_header_of(const design::Design& d,
                                             const campaign::CampaignSettings& s,
                                             const std::string& gains_source,
                                             const std::vector<design::Override>& overrides) {
-  return campaign::campaign_header(s, sha256_hex(d.document.dump()), d.rate_controller,
+  return campaign::campaign_header(s, sha256_hex(d.resolved_json), d.rate_controller,
                                    {gains_source, report::override_texts(overrides)});
 }
 
