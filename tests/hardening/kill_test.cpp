@@ -263,10 +263,18 @@ class KillAtRandomPoints : public testing::TempDirTest {
           const fs::path p(o.rel);
           const fs::path tmp =
               p.parent_path() / ("." + p.filename().string() + ".tmp." + std::to_string(pid));
-          temporary = temporary || rel == tmp.string();
+          // .NAME.tmp.PID, or .NAME.tmp.PID.K when that name was taken (a stale file, or a
+          // second version of NAME in one OutputGroup, as the report's manifest).
+          const std::string t = tmp.string();
+          const bool numbered = rel.size() > t.size() + 1 && rel.compare(0, t.size(), t) == 0 &&
+                                rel[t.size()] == '.' &&
+                                rel.find_first_not_of("0123456789", t.size() + 1) ==
+                                    std::string::npos;
+          temporary = temporary || rel == t || numbered;
         }
         EXPECT_TRUE(temporary && killed)
-            << rel << ": neither an output nor the writer's temporary .NAME.tmp." << pid;
+            << rel << ": neither an output nor the writer's temporary .NAME.tmp." << pid
+            << "[.K]";
         continue;
       }
       const Output& o = *found->second;
