@@ -169,6 +169,12 @@ TEST_F(CampaignFaults, AReadOnlyTmpIsNotUsedWithoutTmpdir) {
   if (::geteuid() != 0 || !have("unshare") || std::system("unshare -m true >/dev/null 2>&1") != 0) {
     GTEST_SKIP() << "needs root and unshare -m (a private mount namespace)";
   }
+  const auto under_tmp = [](const std::string& p) {
+    return fs::weakly_canonical(p).string().rfind("/tmp/", 0) == 0;
+  };
+  if (under_tmp(L1ANDI_CLI_PATH) || under_tmp(kCruise)) {
+    GTEST_SKIP() << "the program or the design lies below /tmp, which the test covers";
+  }
   const fs::path whole = dir_ / "whole";
   ASSERT_EQ(run(campaign(whole)).exit_code, 1);
   // The output folder is reached through the working directory, which stays reachable after
