@@ -21,6 +21,7 @@
 #include "l1andi/campaign/campaign.hpp"
 #include "l1andi/campaign/statistics.hpp"
 #include "l1andi/core/error.hpp"
+#include "l1andi/core/output_file.hpp"
 #include "l1andi/core/sha256.hpp"
 #include "l1andi/core/version.hpp"
 
@@ -58,21 +59,6 @@ int open_spill_file(const SpillLocation& where) {
     e = errno;
   }
   throw Error("output", where.label + ": cannot create the summary's spill file: " + errno_text(e));
-}
-
-// Writes all of `n` bytes (EINTR and short writes retried); false with errno set on failure.
-bool write_all(int fd, const char* p, std::size_t n) {
-  while (n > 0) {
-    const ssize_t w = ::write(fd, p, n);
-    if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) {
-      if (w == 0) errno = EIO;
-      return false;
-    }
-    p += w;
-    n -= static_cast<std::size_t>(w);
-  }
-  return true;
 }
 
 // The metric values of a summary, spilled to an anonymous file (gone when closed) in the spill

@@ -356,21 +356,27 @@ void write_output_file(const std::string& path, std::string_view text) {
   f.commit();
 }
 
-void write_stdout(std::string_view text) {
-  std::cout.flush();  // anything printed before, in order
-  std::fflush(stdout);
-  const char* p = text.data();
-  std::size_t n = text.size();
+bool write_all(int fd, const char* p, std::size_t n) {
   while (n > 0) {
-    const ssize_t w = ::write(STDOUT_FILENO, p, n);
+    const ssize_t w = ::write(fd, p, n);
     if (w < 0 && errno == EINTR) continue;
     if (w <= 0) {
-      const int err = w < 0 ? errno : EIO;
-      throw Error("output", std::string("l1andi: standard output: write failed: ") +
-                                std::strerror(err) + " (the output is incomplete)");
+      if (w == 0) errno = EIO;
+      return false;
     }
     p += w;
     n -= static_cast<std::size_t>(w);
+  }
+  return true;
+}
+
+void write_stdout(std::string_view text) {
+  std::cout.flush();  // anything printed before, in order
+  std::fflush(stdout);
+  if (!write_all(STDOUT_FILENO, text.data(), text.size())) {
+    const int err = errno;
+    throw Error("output", std::string("l1andi: standard output: write failed: ") +
+                              std::strerror(err) + " (the output is incomplete)");
   }
 }
 

@@ -30,21 +30,6 @@ std::string shown(const nlohmann::json& v) {
   return t.size() <= 160 ? t : t.substr(0, 157) + "...";
 }
 
-// Writes all of `n` bytes (EINTR and short writes retried); false with errno set on failure.
-bool write_all(int fd, const char* p, std::size_t n) {
-  while (n > 0) {
-    const ssize_t w = ::write(fd, p, n);
-    if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) {
-      if (w == 0) errno = EIO;
-      return false;
-    }
-    p += w;
-    n -= static_cast<std::size_t>(w);
-  }
-  return true;
-}
-
 // The summary of the log at `path` (its records read back), as summary.json holds it; the
 // values spill next to the log (or to $TMPDIR).
 nlohmann::json summarise_log(const std::string& path, const campaign::CampaignSettings& s,

@@ -94,6 +94,10 @@ class OutputGroup {
   std::vector<std::unique_ptr<OutputFile>> files_;
 };
 
+/// Writes all of `n` bytes to the file descriptor (EINTR and short writes retried); false with
+/// errno set on failure (EIO for a write that wrote nothing).
+bool write_all(int fd, const char* p, std::size_t n);
+
 /// Writes `text` to `path` through an OutputFile.
 void write_output_file(const std::string& path, std::string_view text);
 
