@@ -70,6 +70,19 @@ std::vector<std::string> short_run() {
                  "--set", "/campaign/dispersions/shift_time_s={\"uniform\":{\"min\":1,\"max\":2}}"};
 }
 
+// A campaign of scenario (a) cut to 3 s (shift between 1 and 2 s), one thread, L1-ANDI; the
+// tests add controllers and the output folder.
+std::vector<std::string> short_campaign(const std::string& runs) {
+  return {"campaign",     kCruise,
+          "--runs",       runs,
+          "--threads",    "1",
+          "--controller", "l1andi",
+          "--set",        "/scenarios/cg_shift_wings_level/duration_s=3",
+          "--set",        "/scenarios/cg_shift_wings_level/reference_system=false",
+          "--set",        "/scenarios/cg_shift_wings_level/cg_shift/time_s=1.5",
+          "--set",        "/campaign/dispersions/shift_time_s={\"uniform\":{\"min\":1,\"max\":2}}"};
+}
+
 struct Output {
   std::string rel;         ///< below the output folder
   bool same_bytes = true;  ///< deterministic: a present file equals the reference
@@ -319,17 +332,8 @@ TEST_F(InterruptAtRandomPoints, SimulateWritesAllCsvsOrNone) {
 // The campaign log is an append log: after an interruption --resume finishes the campaign with
 // the uninterrupted run's bytes.
 TEST_F(InterruptAtRandomPoints, CampaignResumesToTheSameBytes) {
-  const std::vector<std::string> args = {
-      "campaign",     kCruise,
-      "--runs",       "12",
-      "--threads",    "1",
-      "--controller", "l1andi",
-      "--controller", "ndi",
-      "--set",        "/scenarios/cg_shift_wings_level/duration_s=3",
-      "--set",        "/scenarios/cg_shift_wings_level/reference_system=false",
-      "--set",        "/scenarios/cg_shift_wings_level/cg_shift/time_s=1.5",
-      "--set",        "/campaign/dispersions/shift_time_s={\"uniform\":{\"min\":1,\"max\":2}}",
-      "-o",           "OUT"};
+  const std::vector<std::string> args =
+      short_campaign("12") + std::vector<std::string>{"--controller", "ndi", "-o", "OUT"};
   const std::vector<Output> outs = {{"summary.json"}};
   const double t = reference(args, outs, 1);  // NDI fails REQ-RATE-3: exit 1
   const std::string log = slurp(out() / "runs.jsonl");
@@ -348,16 +352,8 @@ TEST_F(InterruptAtRandomPoints, CampaignResumesToTheSameBytes) {
 // a blocked signal pending even when its action is to ignore it): the program ended with 129
 // under nohup before the handling left ignored signals alone.
 TEST_F(InterruptAtRandomPoints, HangupEndsTheCommandUnlessIgnoredAtStart) {
-  const std::vector<std::string> args = {
-      "campaign",     kCruise,
-      "--runs",       "8",
-      "--threads",    "1",
-      "--controller", "l1andi",
-      "--set",        "/scenarios/cg_shift_wings_level/duration_s=3",
-      "--set",        "/scenarios/cg_shift_wings_level/reference_system=false",
-      "--set",        "/scenarios/cg_shift_wings_level/cg_shift/time_s=1.5",
-      "--set",        "/campaign/dispersions/shift_time_s={\"uniform\":{\"min\":1,\"max\":2}}",
-      "-o",           "OUT"};
+  const std::vector<std::string> args =
+      short_campaign("8") + std::vector<std::string>{"-o", "OUT"};
   const std::vector<Output> outs = {{"summary.json"}};
   reference(args, outs, 0);  // L1-ANDI alone, 8 runs: no verdict FAIL
   const std::string summary = reference_.at("summary.json");
